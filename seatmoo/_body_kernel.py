@@ -27,7 +27,17 @@ acts on (``m_r``, not ``m``) both enter it.
 
 At every sample the pan acceleration is pushed through the weighting filter (SEAT, as
 ISO 10326-1 measures it) and so is the body's absolute acceleration ``-(omega^2 u +
-2 zeta omega w)``; both squares are accumulated.
+2 zeta omega w)``; both go through the rigid kernel's :func:`seatmoo._kernel._accumulate`
+(the stroke through its :func:`seatmoo._kernel._stroke_point`), which accumulates the
+squares and, given the streamed-objective states (:func:`seatmoo._kernel.extra_state`,
+one for the pan and one for the body), the extra objectives; without them (None) numba
+compiles the batch apart with those branches removed. The drivers that build the inputs
+and call the kernel are :mod:`seatmoo._body_batch`.
+
+Gravity needs nothing of its own: with ``u`` measured from the mode's static sag
+``-g / omega_1^2`` the weights of the modes join the constant force on the pan,
+``f_0 = m g - F_pre`` (see :func:`seatmoo.simulation.simulate_batch`, Notes), and a
+design starts at rest at its static equilibrium ``r_0`` with ``u = u' = 0``.
 """
 
 from __future__ import annotations
@@ -52,15 +62,12 @@ from seatmoo._kernel import (
     SWEEP_FRACTION,
     V_LIMIT,
     Z_TARGET,
+    _accumulate,
+    _stroke_point,
     base_at,
-    base_interpolant,
-    filter_points,
     max_chord_slope,
-    resampled,
     rk4_combine,
-    step_plan,
     turning_point,
-    weigh,
 )
 from seatmoo.body import mode_acceleration_eval, mode_force_eval, pan_acceleration_eval
 from seatmoo.forces import (
@@ -137,13 +144,16 @@ def required_substeps_body(h, vmax, rmax, c, body):
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _feed(pan, body, zp1, zp2, zb1, zb2, sos, s_pan, s_body, count):
-    """Feed one pan and one body acceleration sample [m/s^2] to their weighted sums."""
-    x = weigh(pan, zp1, zp2, sos)
-    y = weigh(body, zb1, zb2, sos)
-    if count:
-        s_pan += x * x
-        s_body += y * y
+def _feed(pan, body, zp1, zp2, zb1, zb2, sos, s_pan, s_body, count, ex, eb, band):
+    """Feed one pan and one body acceleration sample [m/s^2] to their accumulated sums.
+
+    Both go through the rigid kernel's :func:`seatmoo._kernel._accumulate`: the
+    weighting filter and its sum of squares, and, with the streamed-objective states
+    ``ex`` (pan) and ``eb`` (body) of :func:`seatmoo._kernel.extra_state`, the extras
+    (None: SEAT only, the branches pruned at compile time).
+    """
+    s_pan = _accumulate(pan, zp1, zp2, sos, s_pan, count, ex, band)
+    s_body = _accumulate(body, zb1, zb2, sos, s_body, count, eb, band)
     return s_pan, s_body
 
 
@@ -204,7 +214,7 @@ def _check(k, n_steps, H, r, v, u, P, v_abs, r_abs, checked, c, body, n_sub, n_o
 @njit(cache=True, nogil=True)
 def run_pair_body(
     CA, CB, h, L, Q, cA, cB, bA, bB, r0A, r0B, f0A, f0B, sos, nA, nB, oA, oB,
-    active_B, i_start, out,
+    active_B, i_start, out, band, exA, exB, ebA, ebB,
 ):  # fmt: skip
     """Integrate two designs carrying the child side by side (see the module notes).
 
@@ -215,8 +225,19 @@ def run_pair_body(
     substeps of steps that may reach the friction zone and of those that cannot. Returns
     per design ``(sum_sq_pan, lo, hi, status, need_zone, need_out, sum_sq_body)``, A's
     then B's. If ``out`` has shape ``(4, T)`` (use with ``L = Q = 1``), design A's ``r``,
-    ``v``, pan and body accelerations are written at every sample.
+    ``v``, pan and body accelerations are written at every sample. ``exA``, ``exB``
+    receive the designs' streamed-objective states of the pan acceleration and the
+    stroke, ``ebA``, ``ebB`` those of the body acceleration (the rigid kernel's
+    :func:`seatmoo._kernel._accumulate` and :func:`seatmoo._kernel._stroke_point`,
+    ``band`` the band pass of the filter rate); None for all four computes nothing
+    beyond SEAT, RS and the body's weighted r.m.s. (compiled apart, the branches pruned).
     """
+    if exA is not None:  # pruned at compile time when None
+        exA[:] = 0.0
+        ebA[:] = 0.0
+    if exB is not None:
+        exB[:] = 0.0
+        ebB[:] = 0.0
     T = CA.shape[0]
     last = T - 1
     n_steps = (last + L - 1) // L
@@ -253,10 +274,14 @@ def run_pair_body(
         if onA:
             if on_grid:
                 bodyA = -(w2A * uA + dA * wA)
-                sA, qA = _feed(PA, bodyA, zpA1, zpA2, zbA1, zbA2, sos, sA, qA, counted)
+                sA, qA = _feed(
+                    PA, bodyA, zpA1, zpA2, zbA1, zbA2, sos, sA, qA, counted, exA,
+                    ebA, band,
+                )  # fmt: skip
             if counted:
                 loA = min(loA, rA)
                 hiA = max(hiA, rA)
+                _stroke_point(exA, rA, cA[1])
             if record:
                 out[0, k] = rA
                 out[1, k] = vA
@@ -265,10 +290,14 @@ def run_pair_body(
         if onB:
             if on_grid:
                 bodyB = -(w2B * uB + dB * wB)
-                sB, qB = _feed(PB, bodyB, zpB1, zpB2, zbB1, zbB2, sos, sB, qB, counted)
+                sB, qB = _feed(
+                    PB, bodyB, zpB1, zpB2, zbB1, zbB2, sos, sB, qB, counted, exB,
+                    ebB, band,
+                )  # fmt: skip
             if counted:
                 loB = min(loB, rB)
                 hiB = max(hiB, rB)
+                _stroke_point(exB, rB, cB[1])
         if k == n_steps or not (onA or onB):
             break
         span = min(L, last - i0)
@@ -347,7 +376,10 @@ def run_pair_body(
                 PA = _pan(rA, vA, uA, wA, cA, f0A, inv_mA, m1A, w2A, dA)
                 if Q > 1 and (j + 1) % pA == 0 and j + 1 < kA:
                     bodyA = -(w2A * uA + dA * wA)
-                    sA, qA = _feed(PA, bodyA, zpA1, zpA2, zbA1, zbA2, sos, sA, qA, counted)
+                    sA, qA = _feed(
+                        PA, bodyA, zpA1, zpA2, zbA1, zbA2, sos, sA, qA, counted, exA,
+                        ebA, band,
+                    )  # fmt: skip
             if doB:
                 r_newB = rk4_combine(rB, dtB, k1r_B, k2r_B, k3r_B, k4r_B)
                 v_newB = rk4_combine(vB, dtB, k1v_B, k2v_B, k3v_B, k4v_B)
@@ -361,7 +393,10 @@ def run_pair_body(
                 PB = _pan(rB, vB, uB, wB, cB, f0B, inv_mB, m1B, w2B, dB)
                 if Q > 1 and (j + 1) % pB == 0 and j + 1 < kB:
                     bodyB = -(w2B * uB + dB * wB)
-                    sB, qB = _feed(PB, bodyB, zpB1, zpB2, zbB1, zbB2, sos, sB, qB, counted)
+                    sB, qB = _feed(
+                        PB, bodyB, zpB1, zpB2, zbB1, zbB2, sos, sB, qB, counted, exB,
+                        ebB, band,
+                    )  # fmt: skip
         if onA:
             vmA = max(vmA, abs(vA))
             rmA = max(rmA, abs(rA))
@@ -406,7 +441,7 @@ def _settle(q, res, sum_sq, r_min, r_max, status, n_sub, n_out, again, body_sq):
 
 
 @njit(cache=True, nogil=True)
-def run_batch_body(C, rec, h, L, Q, X, P, Bd, r0, f0, sos, i_start, out):
+def run_batch_body(C, rec, h, L, Q, X, P, Bd, r0, f0, sos, i_start, out, band, extra):
     """Run every row of ``X`` carrying its body mode ``Bd[i]`` to a trustworthy substep count.
 
     As :func:`seatmoo._kernel.run_batch` (``C``: the records' interpolants; ``L``, ``Q``
@@ -415,6 +450,11 @@ def run_batch_body(C, rec, h, L, Q, X, P, Bd, r0, f0, sos, i_start, out):
     mode). Returns ``(sum_sq_pan, r_min, r_max, status, n_sub, sum_sq_body)`` per row
     (``n_sub``: the substeps of the steps that may reach the friction zone); ``out`` of
     shape (4, T) receives the first row's histories (use with ``N = 1``, ``L = Q = 1``).
+    ``extra`` is (N, 2, :func:`seatmoo._kernel.extra_state`): row ``i`` receives design
+    ``i``'s streamed-objective states of the pan (``extra[i, 0]``, with the stroke's
+    contact count) and of the body acceleration (``extra[i, 1]``) through the band pass
+    ``band``; or None for none (a separate compilation, no work beyond SEAT, RS and the
+    body's weighted r.m.s.).
     """
     N = X.shape[0]
     coefs = [design_coefficients(X[i, 0], X[i, 1], X[i, 2], X[i, 3], P[i]) for i in range(N)]
@@ -440,11 +480,18 @@ def run_batch_body(C, rec, h, L, Q, X, P, Bd, r0, f0, sos, i_start, out):
             i = queue[g]
             pair = g + 1 < queue.shape[0]
             j = queue[g + 1] if pair else i
-            sA, loA, hiA, stA, nzA, noA, qA, sB, loB, hiB, stB, nzB, noB, qB = run_pair_body(
-                C[rec[i]], C[rec[j]], h, L, Q, coefs[i], coefs[j], Bd[i], Bd[j], r0[i],
-                r0[j], f0[i], f0[j], sos, n_sub[i], n_sub[j], n_out[i], n_out[j], pair,
-                i_start, out,
-            )  # fmt: skip
+            if extra is None:  # pruned at compile time: SEAT, RS and the body's r.m.s.
+                sA, loA, hiA, stA, nzA, noA, qA, sB, loB, hiB, stB, nzB, noB, qB = run_pair_body(
+                    C[rec[i]], C[rec[j]], h, L, Q, coefs[i], coefs[j], Bd[i], Bd[j], r0[i],
+                    r0[j], f0[i], f0[j], sos, n_sub[i], n_sub[j], n_out[i], n_out[j], pair,
+                    i_start, out, band, None, None, None, None,
+                )  # fmt: skip
+            else:
+                sA, loA, hiA, stA, nzA, noA, qA, sB, loB, hiB, stB, nzB, noB, qB = run_pair_body(
+                    C[rec[i]], C[rec[j]], h, L, Q, coefs[i], coefs[j], Bd[i], Bd[j], r0[i],
+                    r0[j], f0[i], f0[j], sos, n_sub[i], n_sub[j], n_out[i], n_out[j], pair,
+                    i_start, out, band, extra[i, 0], extra[j, 0], extra[i, 1], extra[j, 1],
+                )  # fmt: skip
             resA = (sA, loA, hiA, stA, nzA, noA, qA)
             _settle(i, resA, sum_sq, r_min, r_max, status, n_sub, n_out, again, body_sq)
             if pair:
@@ -453,111 +500,3 @@ def run_batch_body(C, rec, h, L, Q, X, P, Bd, r0, f0, sos, i_start, out):
         queue = np.nonzero(again)[0]
         queue = queue[np.argsort(n_sub[queue] * (N_SUB_MAX + 1) + n_out[queue], kind="mergesort")]
     return sum_sq, r_min, r_max, status, n_sub, body_sq
-
-
-# ----------------------------------------------------------------- drivers (not compiled)
-def summaries(method, X, records, p_list, rec, pix, r0, f0, weighting, i_start, model, **par):
-    """Per-row results of a body batch, and how to normalise them.
-
-    ``method`` is ``"fast"`` (this kernel, one body mode) or ``"reference"``
-    (:func:`seatmoo.reference.reference_body_summary`); ``par`` holds ``n_jobs`` and
-    ``slices`` (the row chunks of the parallel tasks) for the fast method. Returns
-    ``(sum_sq_pan, r_min, r_max, status, n_sub, sum_sq_body, n_used, base_rms)``:
-    ``n_used`` the number of accumulated points, ``base_rms`` the records' weighted
-    r.m.s. at the filter's rate when it differs from the record's (else None).
-    """
-    from seatmoo import iso2631
-
-    n = X.shape[0]
-    if method == "reference":
-        from seatmoo.reference import reference_body_summary
-
-        rows = [
-            reference_body_summary(
-                X[i],
-                records[rec[i]],
-                p_list[pix[i]],
-                model,
-                weighting=weighting,
-                i_start=i_start,
-                r0=r0[i],
-                f0=f0[i],
-            )  # fmt: skip
-            for i in range(n)
-        ]
-        sum_sq, r_min, r_max, status, body_sq = (np.array(c) for c in zip(*rows, strict=True))
-        n_used = records[0].n_samples - i_start
-        return sum_sq, r_min, r_max, status, np.zeros(n, dtype=np.int64), body_sq, n_used, None
-    if model.n_modes != 1:
-        raise NotImplementedError(
-            f"the fast kernel integrates one body mode; this model has {model.n_modes} "
-            "(use method='reference')"
-        )
-    from joblib import Parallel, delayed
-
-    table_b = np.array([model.coefficients(p) for p in p_list])
-    Bd = np.ascontiguousarray(table_b[pix])
-    P = np.ascontiguousarray(np.array([p.as_array() for p in p_list])[pix])
-    C = np.ascontiguousarray(np.stack([base_interpolant(e.acceleration) for e in records]))
-    fs = records[0].fs
-    h = 1.0 / fs
-    L, Q = step_plan(fs)
-    sos = np.ascontiguousarray(iso2631.weighting_sos(weighting, fs * Q / L))
-    base_rms = None
-    if Q > 1:  # a slow record: the base weighted at the filter's rate too
-        base_rms = np.array(
-            [
-                np.sqrt(
-                    np.mean(
-                        iso2631.weighted(resampled(c, Q), fs * Q, weighting)[i_start * Q :] ** 2
-                    )
-                )
-                for c in C
-            ]
-        )
-    empty = np.empty((0, 0))
-    parts = Parallel(n_jobs=par.get("n_jobs"), prefer="threads")(
-        delayed(run_batch_body)(
-            C, rec[s], h, L, Q, X[s], P[s], Bd[s], r0[s], f0[s], sos, i_start, empty
-        )
-        for s in par.get("slices", [slice(0, n)])
-    )
-    sum_sq, r_min, r_max, status, n_sub, body_sq = (
-        np.concatenate(c) for c in zip(*parts, strict=True)
-    )
-    n_used = filter_points(records[0].n_samples, L, Q, i_start)
-    return sum_sq, r_min, r_max, status, n_sub, body_sq, n_used, base_rms
-
-
-def history(method, x, excitation, params, model, weighting):
-    """``(r, v, pan_acc, body_acc, status)`` of one design carrying the child."""
-    from seatmoo import iso2631
-
-    if method == "reference":
-        from seatmoo.reference import reference_body_history
-
-        return reference_body_history(x, excitation, params, model)
-    if model.n_modes != 1:
-        raise NotImplementedError(
-            f"the fast kernel integrates one body mode; this model has {model.n_modes} "
-            "(use method='reference')"
-        )
-    C = base_interpolant(excitation.acceleration)
-    out = np.zeros((4, C.shape[0]))
-    zero = np.zeros(1)
-    status = run_batch_body(
-        C[None],
-        np.zeros(1, dtype=np.int64),
-        1.0 / excitation.fs,
-        1,
-        1,
-        np.ascontiguousarray(x, dtype=np.float64)[None, :],
-        params.as_array()[None, :],
-        model.coefficients(params)[None, :],
-        zero,
-        zero,
-        np.ascontiguousarray(iso2631.weighting_sos(weighting, excitation.fs)),
-        0,
-        out,
-    )[3][0]
-    return out[0], out[1], out[2], out[3], status

@@ -43,6 +43,7 @@ __all__ = [
     "BAND_FILTER_ORDER",
     "Objective",
     "OBJECTIVES",
+    "BODY_OBJECTIVES",
     "check_objectives",
     "band_sos",
     "band_filtered",
@@ -487,13 +488,20 @@ class Objective(NamedTuple):
         ``function(seat_acc, base_acc, r, fs, design, params, weighting) -> float``,
         the reference value from recorded histories (seat and base accelerations
         [m/s^2], relative displacement [m], sampling rate [Hz], design, model constants,
-        weighting name).
+        weighting name). For an objective of the child's body (``body`` true) the first
+        argument is the body's acceleration instead of the seat's.
+    body : bool, default False
+        True for an objective of the child's body (:data:`BODY_OBJECTIVES`): defined
+        with a body model only (``body=`` of :func:`seatmoo.simulation.simulate`), from
+        the body modes' mass-weighted absolute acceleration
+        (:attr:`seatmoo.simulation.SimulationHistory.body_acc`).
     """
 
     name: str
     unit: str
     description: str
     function: object
+    body: bool = False
 
 
 def _registry():
@@ -550,22 +558,49 @@ def _registry():
             "fraction of samples in end-stop contact, |r| > q_C + delta; contact_time",
             lambda s, b, r, fs, x, p, w: contact_time(r, x, p),
         ),
+        Objective(
+            "body_seat",
+            "-",
+            "SEAT of the child's body: W-weighted r.m.s. of the body modes' mass-weighted "
+            "absolute acceleration over the base's (body model only); seat_factor on the "
+            "body acceleration",
+            lambda s, b, r, fs, x, p, w: seat_factor(s, b, fs, w),
+            True,
+        ),
+        Objective(
+            "body_band_rms_4_10",
+            "m/s^2",
+            "r.m.s. of the child's body acceleration through the 4-10 Hz band pass of "
+            "band_rms_4_10 (body model only); band_rms_4_10 on the body acceleration",
+            lambda s, b, r, fs, x, p, w: band_rms_4_10(s, fs),
+            True,
+        ),
     ]
     return MappingProxyType({o.name: o for o in entries})
 
 
 #: The objectives by name, each an :class:`Objective`; every one is minimised. ``"seat"``
-#: and ``"rs"`` are the paper's two (the default pair).
+#: and ``"rs"`` are the paper's two (the default pair); those of :data:`BODY_OBJECTIVES`
+#: need a body model.
 OBJECTIVES = _registry()
 
+#: Names of the objectives of the child's body (``Objective.body``): its weighted r.m.s.
+#: acceleration over the base's (``"body_seat"``, the table's column of that name) and
+#: its 4-10 Hz r.m.s. (``"body_band_rms_4_10"``).
+BODY_OBJECTIVES = tuple(name for name, o in OBJECTIVES.items() if o.body)
 
-def check_objectives(names):
+
+def check_objectives(names, body=None):
     """Validate objective names against :data:`OBJECTIVES`.
 
     Parameters
     ----------
     names : str or sequence of str
         Objective names.
+    body : {"rigid", "child"}, BodyModel or dict, optional
+        The load the objectives are computed for (``body=`` of
+        :func:`seatmoo.simulation.simulate`); if given, the objectives of
+        :data:`BODY_OBJECTIVES` are refused for the rigid mass. Not checked if omitted.
 
     Returns
     -------
@@ -575,7 +610,8 @@ def check_objectives(names):
     Raises
     ------
     ValueError
-        On an empty selection, a repeated or an unknown name (the known ones are listed).
+        On an empty selection, a repeated or an unknown name (the known ones are listed),
+        or an objective of the child's body with ``body="rigid"``.
     """
     names = (names,) if isinstance(names, str) else tuple(names)
     if not names:
@@ -585,30 +621,51 @@ def check_objectives(names):
             raise ValueError(f"unknown objective {name!r}; known objectives: {list(OBJECTIVES)}")
     if len(set(names)) != len(names):
         raise ValueError(f"objectives must not repeat, got {list(names)}")
+    wanted = [n for n in names if OBJECTIVES[n].body]
+    if wanted and body is not None:
+        from seatmoo.body import resolve_body
+
+        if resolve_body(body) is None:
+            raise ValueError(
+                f"the objectives {wanted} are of the child's body and need a body model: "
+                "give body='child' or a seatmoo.body.BodyModel (body='rigid', the "
+                "default, has no body modes)"
+            )
     return names
 
 
-def objective_values(history, names=tuple(OBJECTIVES)):
+def objective_values(history, names=None):
     """Reference values of objectives from the time histories of one simulated design.
 
     Parameters
     ----------
     history : SimulationHistory
         From :func:`seatmoo.simulation.simulate_history` (``seat_acc``, ``base_acc``,
-        ``r``, ``fs``, ``design``, ``params``, ``weighting``).
-    names : sequence of str, default every objective
-        Names from :data:`OBJECTIVES`.
+        ``r``, ``fs``, ``design``, ``params``, ``weighting``; ``body_acc`` for the
+        objectives of :data:`BODY_OBJECTIVES`).
+    names : sequence of str, optional
+        Names from :data:`OBJECTIVES`; every objective the history defines if omitted
+        (those of the child's body only when it carries a body model).
 
     Returns
     -------
     dict
         Name -> value (NaN for every name if the run failed).
+
+    Raises
+    ------
+    ValueError
+        On an unknown name, or an objective of the child's body asked of a history
+        without a body model (``body="rigid"``).
     """
-    names = check_objectives(names)
+    load = getattr(history, "body", "rigid")
+    if names is None:
+        has_body = getattr(history, "body_acc", None) is not None
+        names = [n for n, o in OBJECTIVES.items() if has_body or not o.body]
+    names = check_objectives(names, body=load)
     if history.status != "ok":
         return dict.fromkeys(names, float("nan"))
-    args = (
-        history.seat_acc,
+    rest = (
         history.base_acc,
         history.r,
         history.fs,
@@ -616,7 +673,11 @@ def objective_values(history, names=tuple(OBJECTIVES)):
         history.params,
         history.weighting,
     )
-    return {name: float(OBJECTIVES[name].function(*args)) for name in names}
+    out = {}
+    for name in names:
+        o = OBJECTIVES[name]
+        out[name] = float(o.function(history.body_acc if o.body else history.seat_acc, *rest))
+    return out
 
 
 def _same_shape(seat_acc, base_acc):

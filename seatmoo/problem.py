@@ -63,6 +63,8 @@ FAILED_VALUES = {
     "band_rms_4_10": 1e3,  # [m/s^2]
     "bumper_force_max": 1e6,  # [N]
     "contact_time": 2.0,
+    "body_seat": FAILED_SEAT,
+    "body_band_rms_4_10": 1e3,  # [m/s^2]
 }
 #: The objectives of the paper, the problem's default: SEAT [-] and RS [m].
 DEFAULT_OBJECTIVES = ("seat", "rs")
@@ -162,7 +164,8 @@ class SeatSuspensionProblem(Problem):
     objectives : sequence of str, default ("seat", "rs")
         Names from :data:`seatmoo.metrics.OBJECTIVES`, the columns of ``F`` in this
         order (an unknown name is refused with the known ones listed); the extra ones
-        are streamed by the simulator (:func:`seatmoo.simulation.simulate`).
+        are streamed by the simulator (:func:`seatmoo.simulation.simulate`). Those of
+        :data:`seatmoo.metrics.BODY_OBJECTIVES` (the child's body) need a body model.
     body : {"rigid", "child"} or BodyModel, default "rigid"
         The load on the suspension (see :func:`simulate`); with a body model SEAT weights
         the seat-pan acceleration.
@@ -247,11 +250,7 @@ class SeatSuspensionProblem(Problem):
         resolve_body(body)  # refuses an unknown body before any evaluation
         self.body = body
         self.failures = failures
-        self.objectives = check_objectives(objectives)
-        if resolve_body(body) is not None and set(self.objectives) - set(DEFAULT_OBJECTIVES):
-            raise ValueError(
-                f"with a body model the objectives are SEAT and RS, got {list(self.objectives)}"
-            )
+        self.objectives = check_objectives(objectives, body=body)
         self.n_jobs = n_jobs
         self.weighting = weighting
         self.max_stroke = max_stroke

@@ -74,6 +74,8 @@ DEFAULT_AGGREGATES = {
     "peak_weighted": "worst",
     "bumper_force_max": "worst",
     "contact_time": "worst",
+    "body_seat": "mean",
+    "body_band_rms_4_10": "mean",
 }
 #: Columns of :func:`aggregate_scenarios`, in order.
 AGGREGATE_COLUMNS = (
@@ -306,6 +308,12 @@ class RobustSeatProblem(Problem):
     aggregates : dict, optional
         Aggregate of each extra objective, by name; :data:`DEFAULT_AGGREGATES` for those
         left out (SEAT and RS take ``seat_aggregate`` and ``rs_aggregate``).
+    body : {"rigid", "child"} or BodyModel, default "rigid"
+        The load on the suspension in every scenario (:func:`seatmoo.simulation.simulate`):
+        with a body model SEAT weights the seat-pan acceleration, the body's masses follow
+        each scenario's child, and the objectives of
+        :data:`seatmoo.metrics.BODY_OBJECTIVES` become available. Its shell mass must be
+        the scenario set's (both split the suspended mass into shell and child).
     **kwargs
         Passed to :class:`pymoo.core.problem.Problem`; only
         :data:`seatmoo.problem.PROBLEM_KEYWORDS`.
@@ -337,8 +345,10 @@ class RobustSeatProblem(Problem):
         failures: str = "penalty",
         objectives=DEFAULT_OBJECTIVES,
         aggregates=None,
+        body="rigid",
         **kwargs,
     ):
+        from seatmoo.body import resolve_body
         from seatmoo.metrics import check_objectives
 
         unknown = sorted(set(kwargs) - set(PROBLEM_KEYWORDS))
@@ -368,7 +378,15 @@ class RobustSeatProblem(Problem):
         self.space = DesignSpace.paper() if space is None else space
         self.warmup = float(warmup)
         self.failures = failures
-        self.objectives = check_objectives(objectives)
+        model = resolve_body(body)  # refuses an unknown body before any evaluation
+        if model is not None and model.shell_mass != scenarios.shell_mass:
+            raise ValueError(
+                f"the body model's shell_mass ({model.shell_mass} kg) differs from the "
+                f"scenario set's shell_mass ({scenarios.shell_mass} kg): the child's mass "
+                "would be read differently; give both the same seat shell"
+            )
+        self.body = body
+        self.objectives = check_objectives(objectives, body=body)
         extra = [n for n in self.objectives if n not in ("seat", "rs")]
         aggregates = {} if aggregates is None else dict(aggregates)
         stray = sorted(set(aggregates) - set(extra))
@@ -414,6 +432,7 @@ class RobustSeatProblem(Problem):
             warmup=self.warmup,
             space=self.space,
             objectives=self.objectives,
+            body=self.body,
         )
         agg = aggregate_scenarios(per, self.scenarios, self.seat_aggregate, self.rs_aggregate)
         n_s = len(self.scenarios)
@@ -442,8 +461,9 @@ class RobustSeatProblem(Problem):
     def config(self) -> dict:
         """JSON-serialisable record: scenario set, levelling, aggregates, options."""
         import seatmoo
+        from seatmoo.body import body_config
 
-        return {
+        config = {
             "scenarios": self.scenarios.to_config(),
             "levelling": self.levelling.to_config(),
             "aggregates": {
@@ -460,3 +480,6 @@ class RobustSeatProblem(Problem):
             "failures": self.failures,
             "seatmoo_version": seatmoo.__version__,
         }
+        if body_config(self.body) is not None:  # the rigid mass is the neutral default
+            config["body"] = body_config(self.body)
+        return config

@@ -71,7 +71,7 @@ class RobustGridResult(RunResult):
         Per-scenario table, design-major, columns :data:`SCENARIO_COLUMNS`.
     config : dict
         ``{"kind": "robust_grid", "levels", "scenarios", "levelling", "aggregates",
-        "space", "weighting", "seatmoo_version"}``.
+        "space", "weighting", "seatmoo_version"}``, and ``"body"`` for a body model.
     """
 
     kind = "robust_grid"
@@ -83,6 +83,7 @@ class RobustGridResult(RunResult):
         "aggregates",
         "space",
         "weighting",
+        "body",
     )
     table_names = ("designs", "scenarios")
     exhaustive = True
@@ -192,7 +193,7 @@ def robust_grid_config(levels, problem: RobustSeatProblem) -> dict:
     """
     _check_stored_objectives(problem)
     c = problem.config()
-    return {
+    config = {
         "kind": "robust_grid",
         "levels": int(levels),
         "scenarios": c["scenarios"],
@@ -202,6 +203,9 @@ def robust_grid_config(levels, problem: RobustSeatProblem) -> dict:
         "weighting": c["weighting"],
         "seatmoo_version": _version(),
     }
+    if "body" in c:  # a body model (the rigid mass, the neutral default, adds no key)
+        config["body"] = c["body"]
+    return config
 
 
 # ---------------------------------------------------------------------- NSGA-II
@@ -244,6 +248,7 @@ class RobustNSGA2Result(RunResult):
         "no_bottoming",
         "warmup",
         "failures",
+        "body",
     )
     table_names = ("designs", "front", "history")
 

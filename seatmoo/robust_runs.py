@@ -173,6 +173,7 @@ def robust_grid(
     weighting: str = "Wk",
     backend: str | None = None,
     scheduler=None,
+    body="rigid",
 ) -> RobustGridResult:
     """The full-factorial grid over a scenario set, optionally resumable in ``folder``.
 
@@ -207,6 +208,9 @@ def robust_grid(
         (:func:`seatmoo.store.dask_backend`); chunks are still written here.
     scheduler : str or distributed.Client, optional
         Dask scheduler address or client, with ``backend="dask"``.
+    body : {"rigid", "child"} or BodyModel, default "rigid"
+        The load on the suspension (:class:`seatmoo.robust.RobustSeatProblem`); part of
+        the run's configuration under ``"body"`` unless rigid.
 
     Returns
     -------
@@ -223,6 +227,7 @@ def robust_grid(
         n_jobs=n_jobs,
         weighting=weighting,
         space=space,
+        body=body,
     )
     config = robust_grid_config(levels, problem)
     chunk = DEFAULT_CHUNK if chunk_size is None else int(chunk_size)
@@ -263,6 +268,7 @@ def robust_grid(
                     weighting=weighting,
                     n_jobs=n_jobs,
                     space=problem.space,
+                    body=problem.body,
                 )
                 per["design"] += start
                 part = per[list(SCENARIO_COLUMNS)]

@@ -132,18 +132,33 @@ def _resampled_weighted_rms(C, fs, Q, weighting, i_start):
 
 #: Objectives the kernel streams beyond SEAT and RS (``bumper_force_max`` follows from
 #: the stroke extremes, the bumper force being monotone in ``|r|``).
-_STREAMED = ("vdv_ratio", "mtvv", "peak_weighted", "band_rms_4_10", "contact_time")
+_STREAMED = (
+    "vdv_ratio",
+    "mtvv",
+    "peak_weighted",
+    "band_rms_4_10",
+    "contact_time",
+    "body_band_rms_4_10",
+)
 #: Running r.m.s. integration time of the ``"mtvv"`` objective [s] (ISO 2631-1, 6.3.1).
 MTVV_TAU = 1.0
 
 
-def _extra_names(objectives):
-    """Validated objective names beyond the table's ``seat`` and ``rs``, in order."""
+def _extra_names(objectives, body=None):
+    """Validated objective names beyond the table's ``seat`` and ``rs``, in order (those
+    of the child's body refused for the rigid load if ``body`` is given)."""
     if objectives is None:
         return ()
     from seatmoo.metrics import check_objectives
 
-    return tuple(n for n in check_objectives(objectives) if n not in ("seat", "rs"))
+    names = check_objectives(objectives, body=body)
+    return tuple(n for n in names if n not in ("seat", "rs"))
+
+
+def _added_columns(extras, model):
+    """Columns a body model and the extra objectives add after ``params_index``."""
+    body = BODY_COLUMNS if model is not None else ()
+    return (*body, *(n for n in extras if n not in body))
 
 
 def _stream_plan(extras, f_filter, n_samples, L, Q, i_start):
@@ -322,24 +337,46 @@ def _summary_table(X, sum_sq, r_min, r_max, status, n_sub, n_used, base_rms, rec
     return table
 
 
-def _body_batch(X, records, p_list, rec, pix, r0, f0, weighting, i_start, model, base_rms, **kw):
+def _body_table(X, records, p_list, rec, pix, r0, f0, weighting, i_start, model, base_rms, **kw):
     """Rows carrying a body model: the table with BODY_COLUMNS (see seatmoo._body_kernel)."""
-    from seatmoo import _body_kernel
+    from seatmoo import _body_batch as body_batch
 
     for p in p_list:
         model.child_mass(p)  # raises if a set of constants leaves no child
-    method, n_jobs = kw["method"], kw["n_jobs"]
+    method, n_jobs, extras = kw["method"], kw["n_jobs"], kw["extras"]
+    first = records[0]
+    L, Q = _kernel.step_plan(first.fs)
+    band, width = np.empty((0, 6)), 0
+    if method == "fast":
+        band, width = _stream_plan(extras, first.fs * Q / L, first.n_samples, L, Q, i_start)
     slices = _chunks(X.shape[0], n_jobs, kw["chunk_size"])
-    sum_sq, r_min, r_max, status, n_sub, body_sq, n_used, rms = _body_kernel.summaries(
+    res = body_batch.summaries(
         method, X, records, p_list, rec, pix, r0, f0, weighting, i_start, model,
-        n_jobs=n_jobs, slices=slices,
+        n_jobs=n_jobs, slices=slices, band=band, width=width,
     )  # fmt: skip
-    base_rms = base_rms if rms is None else rms  # a slow record: at the filter's rate
+    if res["base_rms"] is not None:  # a slow record: at the filter's rate
+        base_rms = res["base_rms"]
+    status, n_used = res["status"], res["n_used"]
+    r_min, r_max = res["r_min"], res["r_max"]
     ok = status == _kernel.STATUS_OK
-    body_rms = np.where(ok, np.sqrt(body_sq / n_used), np.nan)
-    table = _summary_table(X, sum_sq, r_min, r_max, status, n_sub, n_used, base_rms, rec, pix)
+    body_rms = np.where(ok, np.sqrt(res["body_sq"] / n_used), np.nan)
+    table = _summary_table(
+        X, res["sum_sq"], r_min, r_max, status, res["n_sub"], n_used, base_rms, rec, pix
+    )
     table["body_seat"] = body_rms / base_rms[rec]
     table["body_rms_w"] = body_rms
+    streamed = [n for n in extras if n not in BODY_COLUMNS]
+    if streamed:
+        extra = res["extra"]
+        P = np.array([p.as_array() for p in p_list])[pix]
+        values = _streamed_values(
+            streamed, extra[:, 0], X, P, r_min, r_max, res["C"], rec, first.fs, L, Q, n_used,
+            i_start, weighting,
+        )  # fmt: skip
+        if "body_band_rms_4_10" in streamed:  # the body's state, as the pan's band r.m.s.
+            values["body_band_rms_4_10"] = np.sqrt(extra[:, 1, _kernel.X_BAND_SQ] / n_used)
+        for name in streamed:
+            table[name] = np.where(ok, values[name], np.nan)
     return table
 
 
@@ -435,19 +472,15 @@ def simulate_batch(
     """
     if method not in _METHODS:
         raise ValueError(f"method must be one of {_METHODS}, got {method!r}")
-    extras = _extra_names(objectives)
-    if extras and method != "fast":
+    extras = _extra_names(objectives, body)
+    model = _body_model(body)
+    streamed = [n for n in extras if model is None or n not in BODY_COLUMNS]
+    if streamed and method != "fast":
         raise ValueError(
-            f"the objectives {list(extras)} are streamed by the fast method only; "
+            f"the objectives {streamed} are streamed by the fast method only; "
             "compute them from simulate_history(...) with seatmoo.metrics.objective_values"
         )
     r0_in, f0_in = r0, f0
-    model = _body_model(body)
-    if extras and model is not None:
-        raise ValueError(
-            f"the objectives {list(extras)} are streamed by the rigid-mass kernel only; "
-            "with a body model, ask for SEAT and RS"
-        )
     records = _as_sequence(excitations, Excitation, "excitations")
     p_list = _as_sequence(params, SeatParameters, "params", default=SeatParameters())
     X, _, i_start = _check_inputs(designs, records[0], p_list[0], weighting, warmup, space)
@@ -468,22 +501,16 @@ def simulate_batch(
     P = table_p[pix]
     _check_rows(X, P, pix, p_list)
     if levelling is not None:
-        from seatmoo.levelling import Levelling
-
-        if model is not None and not Levelling.coerce(levelling).is_ideal:
-            raise ValueError("levelling other than 'ideal' is not supported with a body model")
         r0, f0 = _levelled_state(X, p_list, pix, levelling, r0, f0, given=(r0_in, f0_in))
     base_rms = np.array([_base_weighted_rms(e, weighting, i_start) for e in records])
-    columns = (*RESULT_COLUMNS, "record_index", "params_index", *extras)
-    if model is not None:
-        columns += BODY_COLUMNS
+    columns = (*RESULT_COLUMNS, "record_index", "params_index", *_added_columns(extras, model))
     if n == 0:
         dtypes = {**_EMPTY_DTYPES, "record_index": np.int64, "params_index": np.int64}
         return pd.DataFrame({c: pd.Series(dtype=dtypes.get(c, float)) for c in columns})
     if model is not None:
-        return _body_batch(
+        return _body_table(
             X, records, p_list, rec, pix, r0, f0, weighting, i_start, model, base_rms,
-            method=method, n_jobs=n_jobs, chunk_size=chunk_size,
+            method=method, n_jobs=n_jobs, chunk_size=chunk_size, extras=extras,
         )  # fmt: skip
     if method == "reference":
         from seatmoo.reference import reference_summary
@@ -677,8 +704,8 @@ def simulate(
         objectives=objectives,
         body=body,
     )
-    extra = list(BODY_COLUMNS) if "body_seat" in table.columns else []
-    return table[[*RESULT_COLUMNS, *extra, *_extra_names(objectives)]]
+    model = None if "body_seat" not in table.columns else True
+    return table[[*RESULT_COLUMNS, *_added_columns(_extra_names(objectives), model)]]
 
 
 @dataclass(frozen=True, eq=False)
@@ -807,18 +834,16 @@ def simulate_history(
         raise ValueError(f"simulate_history takes one design, got {X.shape[0]}")
     x = X[0]
     a = np.ascontiguousarray(excitation.acceleration, dtype=np.float64)
-    from seatmoo.levelling import Levelling, initial_state
+    from seatmoo.levelling import initial_state
 
-    if model is not None and not Levelling.coerce(levelling).is_ideal:
-        raise ValueError("levelling other than 'ideal' is not supported with a body model")
     r0, f0 = initial_state(X, params, levelling)
     body_acc = None
     if model is not None:
-        from seatmoo import _body_kernel
+        from seatmoo import _body_batch
 
         model.child_mass(params)
-        r, v, acc, body_acc, status = _body_kernel.history(
-            method, x, excitation, params, model, weighting
+        r, v, acc, body_acc, status = _body_batch.history(
+            method, x, excitation, params, model, weighting, r0=r0[0], f0=f0[0]
         )
     elif method == "reference":
         from seatmoo.reference import reference_history

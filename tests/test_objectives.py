@@ -30,8 +30,13 @@ def test_registry_lists_the_documented_objectives():
         "band_rms_4_10",
         "bumper_force_max",
         "contact_time",
+        "body_seat",
+        "body_band_rms_4_10",
     }
     assert set(metrics.OBJECTIVES) == expected
+    # the child's body's objectives, defined with a body model only
+    assert metrics.BODY_OBJECTIVES == ("body_seat", "body_band_rms_4_10")
+    assert all(metrics.OBJECTIVES[n].body for n in metrics.BODY_OBJECTIVES)
     assert list(metrics.OBJECTIVES)[:2] == ["seat", "rs"]  # the paper's pair first
     for name, objective in metrics.OBJECTIVES.items():
         assert objective.name == name and objective.unit and len(objective.description) > 20
@@ -126,7 +131,8 @@ def test_objective_values_of_a_history_agree_with_simulate():
     # most (pi f / fs)^2 / 2 = 2e-3 for motion below 4 Hz at 200 Hz
     assert values["seat"] == pytest.approx(row["seat"], rel=1e-9)
     assert values["rs"] <= row["rs"] <= values["rs"] * (1 + 2e-3)
-    assert set(values) == set(metrics.OBJECTIVES)
+    # every objective of the rigid mass (the body's need a body model)
+    assert set(values) == set(metrics.OBJECTIVES) - set(metrics.BODY_OBJECTIVES)
     assert all(np.isfinite(v) and v >= 0 for v in values.values())
     assert values["contact_time"] == 0.0 and values["bumper_force_max"] == 0.0  # RS 36 mm
     subset = metrics.objective_values(history, ["mtvv", "seat"])

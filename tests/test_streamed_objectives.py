@@ -8,7 +8,8 @@ from seatmoo.excitation import band_limited_noise
 from seatmoo.parameters import SeatParameters
 from seatmoo.simulation import RESULT_COLUMNS, simulate, simulate_batch, simulate_history
 
-EXTRA = tuple(n for n in metrics.OBJECTIVES if n not in ("seat", "rs"))
+# the extras of the rigid mass (those of the child's body need a body model)
+EXTRA = tuple(n for n in metrics.OBJECTIVES if n not in ("seat", "rs", *metrics.BODY_OBJECTIVES))
 # the headline design and two others, all striking the end stops at this level
 DESIGNS = np.array(
     [

@@ -1,0 +1,161 @@
+"""Drivers of the body kernel (not compiled): a batch's per-row sums and one history.
+
+:func:`summaries` runs the rows of a :func:`seatmoo.simulation.simulate_batch` call that
+carry a body model, by the compiled kernel of :mod:`seatmoo._body_kernel` (one body mode)
+or by the reference solver of :mod:`seatmoo.reference`; :func:`history` integrates one
+design and keeps its time histories. Both start every row at rest at its ``r0`` with its
+constant force ``f0`` on the pan and the body modes at their static sag (``u = 0``, see
+the Notes of :func:`seatmoo.simulation.simulate_batch`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from seatmoo._body_kernel import run_batch_body
+from seatmoo._kernel import base_interpolant, filter_points, resampled, step_plan
+
+__all__ = ["summaries", "history"]
+
+
+def summaries(method, X, records, p_list, rec, pix, r0, f0, weighting, i_start, model, **par):
+    """Per-row results of a body batch, and how to normalise them.
+
+    ``method`` is ``"fast"`` (the compiled kernel, one body mode) or ``"reference"``
+    (:func:`seatmoo.reference.reference_body_summary`); ``par`` holds ``n_jobs`` and
+    ``slices`` (the row chunks of the parallel tasks) for the fast method, and ``band``
+    and ``width`` (the band pass and the state width of
+    :func:`seatmoo._kernel.extra_state`; width 0: no objectives streamed). Returns a dict:
+    ``sum_sq`` (pan), ``r_min``, ``r_max``, ``status``, ``n_sub``, ``body_sq``,
+    ``n_used`` (the number of accumulated points), ``base_rms`` (the records' weighted
+    r.m.s. at the filter's rate when it differs from the record's, else None), ``extra``
+    ((N, 2, width): the streamed states of the pan and of the body, or None) and ``C``
+    (the records' interpolants, fast method only).
+    """
+    from seatmoo import iso2631
+
+    n = X.shape[0]
+    if method == "reference":
+        from seatmoo.reference import reference_body_summary
+
+        rows = [
+            reference_body_summary(
+                X[i],
+                records[rec[i]],
+                p_list[pix[i]],
+                model,
+                weighting=weighting,
+                i_start=i_start,
+                r0=r0[i],
+                f0=f0[i],
+            )
+            for i in range(n)
+        ]
+        sum_sq, r_min, r_max, status, body_sq = (np.array(c) for c in zip(*rows, strict=True))
+        return {
+            "sum_sq": sum_sq,
+            "r_min": r_min,
+            "r_max": r_max,
+            "status": status,
+            "n_sub": np.zeros(n, dtype=np.int64),
+            "body_sq": body_sq,
+            "n_used": records[0].n_samples - i_start,
+            "base_rms": None,
+            "extra": None,
+            "C": None,
+        }
+    _one_mode(model)
+    from joblib import Parallel, delayed
+
+    table_b = np.array([model.coefficients(p) for p in p_list])
+    Bd = np.ascontiguousarray(table_b[pix])
+    P = np.ascontiguousarray(np.array([p.as_array() for p in p_list])[pix])
+    C = np.ascontiguousarray(np.stack([base_interpolant(e.acceleration) for e in records]))
+    fs = records[0].fs
+    h = 1.0 / fs
+    L, Q = step_plan(fs)
+    sos = np.ascontiguousarray(iso2631.weighting_sos(weighting, fs * Q / L))
+    base_rms = None
+    if Q > 1:  # a slow record: the base weighted at the filter's rate too
+        base_rms = np.array(
+            [
+                np.sqrt(
+                    np.mean(
+                        iso2631.weighted(resampled(c, Q), fs * Q, weighting)[i_start * Q :] ** 2
+                    )
+                )
+                for c in C
+            ]
+        )
+    band = par.get("band", np.empty((0, 6)))
+    width = int(par.get("width", 0))
+
+    def chunk(s):
+        extra = np.zeros((len(range(n)[s]), 2, width)) if width else None
+        res = run_batch_body(
+            C, rec[s], h, L, Q, X[s], P[s], Bd[s], r0[s], f0[s], sos, i_start,
+            np.empty((0, 0)), band, extra,
+        )  # fmt: skip
+        return (*res, np.zeros((len(range(n)[s]), 2, 0)) if extra is None else extra)
+
+    parts = Parallel(n_jobs=par.get("n_jobs"), prefer="threads")(
+        delayed(chunk)(s) for s in par.get("slices", [slice(0, n)])
+    )
+    sum_sq, r_min, r_max, status, n_sub, body_sq, extra = (
+        np.concatenate(c) for c in zip(*parts, strict=True)
+    )
+    return {
+        "sum_sq": sum_sq,
+        "r_min": r_min,
+        "r_max": r_max,
+        "status": status,
+        "n_sub": n_sub,
+        "body_sq": body_sq,
+        "n_used": filter_points(records[0].n_samples, L, Q, i_start),
+        "base_rms": base_rms,
+        "extra": extra if width else None,
+        "C": C,
+    }
+
+
+def _one_mode(model):
+    if model.n_modes != 1:
+        raise NotImplementedError(
+            f"the fast kernel integrates one body mode; this model has {model.n_modes} "
+            "(use method='reference')"
+        )
+
+
+def history(method, x, excitation, params, model, weighting, r0=0.0, f0=0.0):
+    """``(r, v, pan_acc, body_acc, status)`` of one design carrying the child.
+
+    It starts at rest at ``r0`` [m] with the constant force ``f0`` [N] on the pan (the
+    levelling's :func:`seatmoo.levelling.initial_state`), the body modes at their sag.
+    """
+    from seatmoo import iso2631
+
+    if method == "reference":
+        from seatmoo.reference import reference_body_history
+
+        return reference_body_history(x, excitation, params, model, r0=r0, f0=f0)
+    _one_mode(model)
+    C = base_interpolant(excitation.acceleration)
+    out = np.zeros((4, C.shape[0]))
+    status = run_batch_body(
+        C[None],
+        np.zeros(1, dtype=np.int64),
+        1.0 / excitation.fs,
+        1,
+        1,
+        np.ascontiguousarray(x, dtype=np.float64)[None, :],
+        params.as_array()[None, :],
+        model.coefficients(params)[None, :],
+        np.array([float(r0)]),
+        np.array([float(f0)]),
+        np.ascontiguousarray(iso2631.weighting_sos(weighting, excitation.fs)),
+        0,
+        out,
+        np.empty((0, 6)),
+        None,
+    )[3][0]
+    return out[0], out[1], out[2], out[3], status
