@@ -404,7 +404,9 @@ def full_factorial(
         levels, excitation, params, space, weighting, levelling, objectives=objectives
     )
     from seatmoo.body import body_config
+    from seatmoo.metrics import check_objectives
 
+    check_objectives(config["objectives"], body=body)  # the body's objectives need one
     if body_config(body) is not None:  # the rigid mass is the neutral default
         config["body"] = body_config(body)
     X = space.grid(levels)

@@ -431,7 +431,8 @@ def simulate_batch(
         Computes ``r0`` and ``f0`` of every row from its design and mass instead
         (:func:`seatmoo.levelling.initial_state`): ``"ideal"`` (zeros, the default),
         ``"fixed"`` or a :class:`seatmoo.levelling.Levelling`. Not together with ``r0``
-        or ``f0``.
+        or ``f0``. With a body model too: ``f0`` is that of the whole suspended mass and
+        the body modes start at their static sag (see Notes).
     weighting : str, default "Wk"
         ISO 2631-1 frequency weighting of the SEAT factor.
     n_jobs : int, optional
@@ -446,7 +447,8 @@ def simulate_batch(
         Bounds the designs are validated against; the paper's by default.
     objectives : sequence of str, optional
         Names from :data:`seatmoo.metrics.OBJECTIVES`; those beyond ``"seat"`` and
-        ``"rs"`` are streamed by the kernel and added as columns (:func:`simulate`).
+        ``"rs"`` are streamed by the kernel and added as columns (:func:`simulate`);
+        those of :data:`seatmoo.metrics.BODY_OBJECTIVES` need a body model.
     body : {"rigid", "child"} or BodyModel, default "rigid"
         The load on the suspension, as in :func:`simulate`; the body model's masses
         follow each row's ``params.m``.
@@ -469,6 +471,33 @@ def simulate_batch(
         and :class:`SeatParameters`.
     NotImplementedError
         For a body model of several modes with ``method="fast"``.
+
+    Notes
+    -----
+    Gravity and levelling with a body model. In absolute coordinates, upwards, with
+    ``q_s`` the base, ``q_1`` the pan (mass ``m_r``: shell plus the part of the child
+    moving with it) and ``q_j`` body mode ``j`` (mass ``m_j``, spring ``k_j``, damper
+    ``c_j``, free length at ``q_j = q_1``), the preload ``F_pre`` the suspension spring
+    carries at ``r = q_1 - q_s = 0`` and ``F(r, r')`` the suspension force::
+
+        m_r q_1'' = -F(r, r') + F_pre - m_r g + sum_j (k_j s_j + c_j s_j')
+        m_j q_j'' = -(k_j s_j + c_j s_j') - m_j g,          s_j = q_j - q_1.
+
+    Each mode rests at its sag ``s_j = -m_j g / k_j = -g / omega_j^2``; measured from it,
+    ``u_j = s_j + g / omega_j^2``, its spring force is ``k_j u_j - m_j g``, so ::
+
+        m_r q_1'' = -F(r, r') - f_0 + sum_j m_j (omega_j^2 u_j + 2 zeta_j omega_j u_j')
+        u_j''     = -(omega_j^2 u_j + 2 zeta_j omega_j u_j') - q_1'',
+
+    with ``f_0 = (m_r + sum_j m_j) g - F_pre = m g - F_pre``: the equations of
+    :mod:`seatmoo.body` with the constant force ``f_0`` of the whole suspended mass
+    ``m = params.m``, the same ``f_0`` as for the rigid mass (:mod:`seatmoo.levelling`),
+    exactly (no linearisation: the modes' springs are linear). At rest ``u_j = u_j' = 0``
+    and ``q_1'' = 0`` leave ``F(r_0, 0) = -f_0``; the friction and the damper vanish at
+    rest, so ``r_0`` is :func:`seatmoo.levelling.static_equilibrium` of the rigid seat
+    with the whole weight, and a levelled row starts at rest at ``(r_0, u = 0)``. The
+    body's absolute acceleration ``q_j'' = -(omega_j^2 u_j + 2 zeta_j omega_j u_j')``
+    holds no ``g``: gravity changes the accelerations only through where the seat rests.
     """
     if method not in _METHODS:
         raise ValueError(f"method must be one of {_METHODS}, got {method!r}")
@@ -605,7 +634,8 @@ def simulate(
         Gravity and levelling (:mod:`seatmoo.levelling`): ``"ideal"`` (default, the
         paper's model: re-levelled for the mass ``params.m``), ``"fixed"`` (preload set
         for :data:`seatmoo.levelling.DESIGN_MASS`, the seat starts at its static
-        equilibrium) or a :class:`seatmoo.levelling.Levelling`.
+        equilibrium) or a :class:`seatmoo.levelling.Levelling`; with a body model as
+        well (:func:`simulate_batch`, Notes).
     weighting : str, default "Wk"
         ISO 2631-1 frequency weighting of the SEAT factor (see :mod:`seatmoo.iso2631`).
     n_jobs : int, optional
@@ -624,7 +654,10 @@ def simulate(
         Names from :data:`seatmoo.metrics.OBJECTIVES`. Each one beyond ``"seat"`` and
         ``"rs"`` (always present) adds a column of that name, computed streaming by the
         kernel over the points it weighs (see Notes); ``None`` adds none, and the kernel
-        then does no work beyond SEAT and RS.
+        then does no work beyond SEAT and RS. With a body model they are those of the
+        seat-pan acceleration, and the objectives of the child's body
+        (:data:`seatmoo.metrics.BODY_OBJECTIVES`) may be asked for too; without one
+        those are refused.
     body : {"rigid", "child"} or BodyModel, default "rigid"
         The load on the suspension: ``"rigid"``, the paper's rigid mass ``params.m``;
         ``"child"``, the seat shell plus the fitted biodynamic child of
@@ -642,7 +675,9 @@ def simulate(
         ``r_max`` [m], ``status`` (``"ok"`` or why the design failed; a failed design has
         NaN objectives) and ``n_sub`` (RK4 substeps per integration step of
         ``max(1, floor(fs * 5 ms))`` samples, before local refinement; 0 for the
-        reference method); then the extra objectives' columns, NaN for a failed design.
+        reference method); then :data:`BODY_COLUMNS` with a body model, then the extra
+        objectives' columns (``body_seat`` is the column of that name), NaN for a failed
+        design.
 
     Raises
     ------
@@ -652,7 +687,8 @@ def simulate(
         weighting, a record sampled below the weighting's
         :data:`~seatmoo.iso2631.MIN_SAMPLING_RATE` (50 Hz for Wk), a warmup outside the
         record, a record whose weighted base acceleration is zero, an unknown method or
-        body name, or a suspended mass not above the body model's shell mass.
+        body name, a suspended mass not above the body model's shell mass, or an
+        objective of the child's body with ``body="rigid"``.
     TypeError
         If ``excitation`` is not an :class:`Excitation` or ``params`` not a
         :class:`SeatParameters`.
@@ -681,7 +717,15 @@ def simulate(
       :func:`seatmoo.metrics.band_sos` designed for ``f_w``;
     * ``contact_time``: fraction of the step ends with ``|r| > q_C + delta``;
     * ``bumper_force_max``: ``|F_b|`` at the stroke's extremes (``|F_b|`` grows with
-      ``|r|``), between samples included like RS.
+      ``|r|``), between samples included like RS;
+    * ``body_seat`` (body model only): the weighted r.m.s. of the body modes'
+      mass-weighted absolute acceleration over the base's, the column of that name
+      (also with ``method="reference"``);
+    * ``body_band_rms_4_10`` (body model only): r.m.s. of that body acceleration through
+      the band pass of ``band_rms_4_10``.
+
+    With a body model the seat acceleration of the first five is the seat pan's; the
+    body kernel streams them through the rigid kernel's accumulation, pan and body alike.
     """
     if not isinstance(excitation, Excitation):
         raise TypeError(

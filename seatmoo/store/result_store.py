@@ -551,7 +551,9 @@ class ResultStore:
         )
         names = config["objectives"]
         from seatmoo.body import body_config
+        from seatmoo.metrics import check_objectives
 
+        check_objectives(config["objectives"], body=body)  # the body's objectives need one
         if body_config(body) is not None:  # the rigid mass is the neutral default
             config["body"] = body_config(body)
         size = DEFAULT_CHUNK if chunk_size is None else int(chunk_size)
