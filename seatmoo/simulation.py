@@ -814,6 +814,45 @@ class SimulationHistory:
             return float("nan")
         return relative_stroke(self.r)
 
+    def body_transmissibility(self, nperseg=None):
+        """Seat-pan-to-body transmissibility of the child, estimated from the histories.
+
+        Parameters
+        ----------
+        nperseg : int, optional
+            Welch segment length [samples]; 8 s by default
+            (:func:`seatmoo.metrics.segment_length`).
+
+        Returns
+        -------
+        seatmoo.metrics.Transmissibility
+            ``(f [Hz], H [-], coherence [-])``: the H1 estimate from :attr:`seat_acc`
+            (the pan) to :attr:`body_acc` (:func:`seatmoo.metrics.transmissibility`).
+
+        Raises
+        ------
+        ValueError
+            Without a body model (``body="rigid"``) or for a failed run.
+
+        Notes
+        -----
+        The body modes are linear and driven by the pan alone, so whatever the
+        suspension does, ``H`` estimates ``sum_j mu_j H_j / sum_j mu_j`` with ``H_j =
+        (omega_j^2 + 2 i zeta_j omega_j omega) / (omega_j^2 - omega^2 + 2 i zeta_j omega_j
+        omega)`` (the ratio of the two outputs of :func:`seatmoo.body.transmissibility`),
+        at a coherence near 1 wherever the pan moves.
+        """
+        from seatmoo.metrics import transmissibility
+
+        if self.body_acc is None:
+            raise ValueError(
+                "the body transmissibility needs a body model: simulate the history with "
+                "body='child' or a seatmoo.body.BodyModel"
+            )
+        if self.status != "ok":
+            raise ValueError(f"the run failed ({self.status}): no transmissibility")
+        return transmissibility(self.seat_acc, self.body_acc, self.fs, nperseg)
+
     def to_pandas(self) -> pd.DataFrame:
         """Histories as a DataFrame indexed by time [s] (SI columns)."""
         return pd.DataFrame(

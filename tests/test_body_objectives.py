@@ -222,3 +222,26 @@ def test_robust_problem_aggregates_a_body_objective():
     )  # (scenario, design, objective)
     w = scenarios.weights / np.sum(scenarios.weights)
     np.testing.assert_allclose(out["F"], np.einsum("s,sdo->do", w, per), rtol=1e-14)
+
+
+def test_pan_to_body_transmissibility_of_a_history_is_the_body_modes_own():
+    # The body mode is linear and driven by the pan alone: whatever the (nonlinear)
+    # suspension does, the H1 estimate from pan to body is the closed form's ratio of
+    # body to pan transmissibility (independent of the seat's k and c). Welch with 8 s
+    # Hann segments over 60 s: the random error at coherence 0.999 over 14 segments is
+    # sqrt((1 - 0.999) / 28) = 0.6 %, the window's leakage across the mode's 2.4 Hz wide
+    # peak about 1 %; measured 1.2 % at most over 1-20 Hz; 3 %.
+    from seatmoo.body import transmissibility
+
+    record = band_limited_noise(60.0, 200.0, rms=1.5, seed=7)
+    for x in (DESIGNS[0], [0.5e-3, 5e-3, 5.0e-3, 12.0]):  # bumper impacts in the second
+        t = simulate_history(x, record, body="child").body_transmissibility()
+        pan, body = transmissibility(t.f, 1000.0, 100.0, body="child")
+        band = (t.f >= 1.0) & (t.f <= 20.0)
+        assert t.coherence[band].min() > 0.99
+        closed = (body / pan)[band]
+        np.testing.assert_allclose(t.H[band], closed, rtol=3e-2)
+        peak = t.f[band][np.argmax(np.abs(closed))]  # the closed form's, on the same lines
+        assert t.f[band][np.argmax(np.abs(t.H[band]))] == pytest.approx(peak, abs=0.25)
+    with pytest.raises(ValueError, match="needs a body model"):
+        simulate_history(DESIGNS[0], SHORT).body_transmissibility()
