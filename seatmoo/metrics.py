@@ -7,7 +7,9 @@ spectral views used to explain them.
 :data:`OBJECTIVES` names every objective seatmoo defines, the paper's two and those for
 shocks and for children's sensitivity (VDV ratio, MTVV, peak weighted acceleration, the
 4-10 Hz r.m.s., end-stop severity), each with its unit, its definition and a reference
-implementation computed from recorded time histories (:func:`objective_values`).
+implementation computed from recorded time histories (:func:`objective_values`). Those of
+:data:`BODY_OBJECTIVES` are of the child's body (a body model of :mod:`seatmoo.body`):
+its weighted r.m.s. acceleration over the base's and its 4-10 Hz r.m.s.
 
 References
 ----------
