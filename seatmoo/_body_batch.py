@@ -25,11 +25,13 @@ def summaries(method, X, records, p_list, rec, pix, r0, f0, weighting, i_start, 
     (:func:`seatmoo.reference.reference_body_summary`); ``par`` holds ``n_jobs`` and
     ``slices`` (the row chunks of the parallel tasks) for the fast method, and ``band``
     and ``width`` (the band pass and the state width of
-    :func:`seatmoo._kernel.extra_state`; width 0: no objectives streamed). Returns a dict:
+    :func:`seatmoo._kernel.extra_state`; width 0: no objectives streamed) and ``parts``
+    (which states to stream: a subset of ``("pan", "body")``). Returns a dict:
     ``sum_sq`` (pan), ``r_min``, ``r_max``, ``status``, ``n_sub``, ``body_sq``,
     ``n_used`` (the number of accumulated points), ``base_rms`` (the records' weighted
     r.m.s. at the filter's rate when it differs from the record's, else None), ``extra``
-    ((N, 2, width): the streamed states of the pan and of the body, or None) and ``C``
+    and ``extra_b`` ((N, width): the streamed states of the pan and of the body, each
+    None if not streamed) and ``C``
     (the records' interpolants, fast method only).
     """
     from seatmoo import iso2631
@@ -62,6 +64,7 @@ def summaries(method, X, records, p_list, rec, pix, r0, f0, weighting, i_start, 
             "n_used": records[0].n_samples - i_start,
             "base_rms": None,
             "extra": None,
+            "extra_b": None,
             "C": None,
         }
     _one_mode(model)
@@ -89,19 +92,21 @@ def summaries(method, X, records, p_list, rec, pix, r0, f0, weighting, i_start, 
         )
     band = par.get("band", np.empty((0, 6)))
     width = int(par.get("width", 0))
+    streams = par.get("parts", ()) if width else ()
 
     def chunk(s):
-        extra = np.zeros((len(range(n)[s]), 2, width)) if width else None
+        rows = len(range(n)[s])
+        ex, eb = (np.zeros((rows, width)) if p in streams else None for p in ("pan", "body"))
         res = run_batch_body(
             C, rec[s], h, L, Q, X[s], P[s], Bd[s], r0[s], f0[s], sos, i_start,
-            np.empty((0, 0)), band, extra,
+            np.empty((0, 0)), band, ex, eb,
         )  # fmt: skip
-        return (*res, np.zeros((len(range(n)[s]), 2, 0)) if extra is None else extra)
+        return (*res, *(np.zeros((rows, 0)) if e is None else e for e in (ex, eb)))
 
     parts = Parallel(n_jobs=par.get("n_jobs"), prefer="threads")(
         delayed(chunk)(s) for s in par.get("slices", [slice(0, n)])
     )
-    sum_sq, r_min, r_max, status, n_sub, body_sq, extra = (
+    sum_sq, r_min, r_max, status, n_sub, body_sq, extra, extra_b = (
         np.concatenate(c) for c in zip(*parts, strict=True)
     )
     return {
@@ -113,7 +118,8 @@ def summaries(method, X, records, p_list, rec, pix, r0, f0, weighting, i_start, 
         "body_sq": body_sq,
         "n_used": filter_points(records[0].n_samples, L, Q, i_start),
         "base_rms": base_rms,
-        "extra": extra if width else None,
+        "extra": extra if "pan" in streams else None,
+        "extra_b": extra_b if "body" in streams else None,
         "C": C,
     }
 
@@ -156,6 +162,7 @@ def history(method, x, excitation, params, model, weighting, r0=0.0, f0=0.0):
         0,
         out,
         np.empty((0, 6)),
+        None,
         None,
     )[3][0]
     return out[0], out[1], out[2], out[3], status

@@ -30,8 +30,9 @@ ISO 10326-1 measures it) and so is the body's absolute acceleration ``-(omega^2 
 2 zeta omega w)``; both go through the rigid kernel's :func:`seatmoo._kernel._accumulate`
 (the stroke through its :func:`seatmoo._kernel._stroke_point`), which accumulates the
 squares and, given the streamed-objective states (:func:`seatmoo._kernel.extra_state`,
-one for the pan and one for the body), the extra objectives; without them (None) numba
-compiles the batch apart with those branches removed. The drivers that build the inputs
+one for the pan and one for the body, each only when objectives of it are asked for),
+the extra objectives; without them (None) numba compiles the batch apart with those
+branches removed. The drivers that build the inputs
 and call the kernel are :mod:`seatmoo._body_batch`.
 
 Gravity needs nothing of its own: with ``u`` measured from the mode's static sag
@@ -229,14 +230,14 @@ def run_pair_body(
     receive the designs' streamed-objective states of the pan acceleration and the
     stroke, ``ebA``, ``ebB`` those of the body acceleration (the rigid kernel's
     :func:`seatmoo._kernel._accumulate` and :func:`seatmoo._kernel._stroke_point`,
-    ``band`` the band pass of the filter rate); None for all four computes nothing
-    beyond SEAT, RS and the body's weighted r.m.s. (compiled apart, the branches pruned).
+    ``band`` the band pass of the filter rate); None for the pan's pair or the body's
+    pair (or both) leaves those out (compiled apart, the branches pruned).
     """
     if exA is not None:  # pruned at compile time when None
         exA[:] = 0.0
-        ebA[:] = 0.0
-    if exB is not None:
         exB[:] = 0.0
+    if ebA is not None:
+        ebA[:] = 0.0
         ebB[:] = 0.0
     T = CA.shape[0]
     last = T - 1
@@ -441,7 +442,7 @@ def _settle(q, res, sum_sq, r_min, r_max, status, n_sub, n_out, again, body_sq):
 
 
 @njit(cache=True, nogil=True)
-def run_batch_body(C, rec, h, L, Q, X, P, Bd, r0, f0, sos, i_start, out, band, extra):
+def run_batch_body(C, rec, h, L, Q, X, P, Bd, r0, f0, sos, i_start, out, band, extra, extra_b):
     """Run every row of ``X`` carrying its body mode ``Bd[i]`` to a trustworthy substep count.
 
     As :func:`seatmoo._kernel.run_batch` (``C``: the records' interpolants; ``L``, ``Q``
@@ -450,11 +451,11 @@ def run_batch_body(C, rec, h, L, Q, X, P, Bd, r0, f0, sos, i_start, out, band, e
     mode). Returns ``(sum_sq_pan, r_min, r_max, status, n_sub, sum_sq_body)`` per row
     (``n_sub``: the substeps of the steps that may reach the friction zone); ``out`` of
     shape (4, T) receives the first row's histories (use with ``N = 1``, ``L = Q = 1``).
-    ``extra`` is (N, 2, :func:`seatmoo._kernel.extra_state`): row ``i`` receives design
-    ``i``'s streamed-objective states of the pan (``extra[i, 0]``, with the stroke's
-    contact count) and of the body acceleration (``extra[i, 1]``) through the band pass
-    ``band``; or None for none (a separate compilation, no work beyond SEAT, RS and the
-    body's weighted r.m.s.).
+    ``extra`` and ``extra_b`` are (N, :func:`seatmoo._kernel.extra_state`): row ``i``
+    receives design ``i``'s streamed-objective states of the pan (with the stroke's
+    contact count) and of the body acceleration through the band pass ``band``; either
+    may be None for none (a separate compilation without that work; both None: SEAT,
+    RS and the body's weighted r.m.s. only).
     """
     N = X.shape[0]
     coefs = [design_coefficients(X[i, 0], X[i, 1], X[i, 2], X[i, 3], P[i]) for i in range(N)]
@@ -480,18 +481,33 @@ def run_batch_body(C, rec, h, L, Q, X, P, Bd, r0, f0, sos, i_start, out, band, e
             i = queue[g]
             pair = g + 1 < queue.shape[0]
             j = queue[g + 1] if pair else i
-            if extra is None:  # pruned at compile time: SEAT, RS and the body's r.m.s.
-                sA, loA, hiA, stA, nzA, noA, qA, sB, loB, hiB, stB, nzB, noB, qB = run_pair_body(
+            # numba prunes the branches not taken at compile time (a plain "is None" each)
+            if extra is None:
+                if extra_b is None:  # SEAT, RS and the body's r.m.s. only
+                    res = run_pair_body(
+                        C[rec[i]], C[rec[j]], h, L, Q, coefs[i], coefs[j], Bd[i], Bd[j], r0[i],
+                        r0[j], f0[i], f0[j], sos, n_sub[i], n_sub[j], n_out[i], n_out[j], pair,
+                        i_start, out, band, None, None, None, None,
+                    )  # fmt: skip
+                else:  # the body's extras
+                    res = run_pair_body(
+                        C[rec[i]], C[rec[j]], h, L, Q, coefs[i], coefs[j], Bd[i], Bd[j], r0[i],
+                        r0[j], f0[i], f0[j], sos, n_sub[i], n_sub[j], n_out[i], n_out[j], pair,
+                        i_start, out, band, None, None, extra_b[i], extra_b[j],
+                    )  # fmt: skip
+            elif extra_b is None:  # the pan's extras
+                res = run_pair_body(
                     C[rec[i]], C[rec[j]], h, L, Q, coefs[i], coefs[j], Bd[i], Bd[j], r0[i],
                     r0[j], f0[i], f0[j], sos, n_sub[i], n_sub[j], n_out[i], n_out[j], pair,
-                    i_start, out, band, None, None, None, None,
+                    i_start, out, band, extra[i], extra[j], None, None,
                 )  # fmt: skip
             else:
-                sA, loA, hiA, stA, nzA, noA, qA, sB, loB, hiB, stB, nzB, noB, qB = run_pair_body(
+                res = run_pair_body(
                     C[rec[i]], C[rec[j]], h, L, Q, coefs[i], coefs[j], Bd[i], Bd[j], r0[i],
                     r0[j], f0[i], f0[j], sos, n_sub[i], n_sub[j], n_out[i], n_out[j], pair,
-                    i_start, out, band, extra[i, 0], extra[j, 0], extra[i, 1], extra[j, 1],
+                    i_start, out, band, extra[i], extra[j], extra_b[i], extra_b[j],
                 )  # fmt: skip
+            sA, loA, hiA, stA, nzA, noA, qA, sB, loB, hiB, stB, nzB, noB, qB = res
             resA = (sA, loA, hiA, stA, nzA, noA, qA)
             _settle(i, resA, sum_sq, r_min, r_max, status, n_sub, n_out, again, body_sq)
             if pair:

@@ -350,9 +350,12 @@ def _body_table(X, records, p_list, rec, pix, r0, f0, weighting, i_start, model,
     if method == "fast":
         band, width = _stream_plan(extras, first.fs * Q / L, first.n_samples, L, Q, i_start)
     slices = _chunks(X.shape[0], n_jobs, kw["chunk_size"])
+    streamed = [n for n in extras if n not in BODY_COLUMNS]
+    # the body's state only for its band r.m.s.; the pan's for any other streamed name
+    parts = {"body" if n == "body_band_rms_4_10" else "pan" for n in streamed}
     res = body_batch.summaries(
         method, X, records, p_list, rec, pix, r0, f0, weighting, i_start, model,
-        n_jobs=n_jobs, slices=slices, band=band, width=width,
+        n_jobs=n_jobs, slices=slices, band=band, width=width, parts=tuple(parts),
     )  # fmt: skip
     if res["base_rms"] is not None:  # a slow record: at the filter's rate
         base_rms = res["base_rms"]
@@ -365,16 +368,16 @@ def _body_table(X, records, p_list, rec, pix, r0, f0, weighting, i_start, model,
     )
     table["body_seat"] = body_rms / base_rms[rec]
     table["body_rms_w"] = body_rms
-    streamed = [n for n in extras if n not in BODY_COLUMNS]
     if streamed:
-        extra = res["extra"]
-        P = np.array([p.as_array() for p in p_list])[pix]
-        values = _streamed_values(
-            streamed, extra[:, 0], X, P, r_min, r_max, res["C"], rec, first.fs, L, Q, n_used,
-            i_start, weighting,
-        )  # fmt: skip
-        if "body_band_rms_4_10" in streamed:  # the body's state, as the pan's band r.m.s.
-            values["body_band_rms_4_10"] = np.sqrt(extra[:, 1, _kernel.X_BAND_SQ] / n_used)
+        values = {}
+        if "pan" in parts:
+            P = np.array([p.as_array() for p in p_list])[pix]
+            values = _streamed_values(
+                streamed, res["extra"], X, P, r_min, r_max, res["C"], rec, first.fs, L, Q,
+                n_used, i_start, weighting,
+            )  # fmt: skip
+        if "body" in parts:  # the body's state, as the pan's band r.m.s.
+            values["body_band_rms_4_10"] = np.sqrt(res["extra_b"][:, _kernel.X_BAND_SQ] / n_used)
         for name in streamed:
             table[name] = np.where(ok, values[name], np.nan)
     return table

@@ -116,6 +116,13 @@ def test_asking_for_objectives_changes_no_bit_of_the_body_table(record_200):
     assert tuple(full.columns) == (*RESULT_COLUMNS, *BODY_COLUMNS, *PAN, "body_band_rms_4_10")
     for c in (*RESULT_COLUMNS, *BODY_COLUMNS):
         assert full[c].equals(plain[c]), c
+    # the pan's and the body's states are streamed apart, each only when asked for; the
+    # values do not depend on which others are asked for
+    body_only = simulate(DESIGNS, record_200, objectives=("body_band_rms_4_10",), body="child")
+    pan_only = simulate(DESIGNS, record_200, objectives=PAN, body="child")
+    assert body_only["body_band_rms_4_10"].equals(full["body_band_rms_4_10"])
+    for c in PAN:
+        assert pan_only[c].equals(full[c]), c
 
 
 def test_body_extras_do_not_depend_on_chunks_or_pairs(record_200):
