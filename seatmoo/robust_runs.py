@@ -59,6 +59,7 @@ from seatmoo.robust_results import (
 )
 from seatmoo.scenarios import ScenarioSet
 from seatmoo.store.files import atomic_write, json_bytes, parquet_bytes, parquet_table
+from seatmoo.store.result_store import WORK
 
 __all__ = [
     "RobustGridResult",
@@ -147,7 +148,7 @@ def _in_store(store, config):
         for i, st in zip(runs["id"], runs["status"], strict=True)
         if st == "complete" and pattern.match(i)
     ]
-    return (done[-1] if done else None), store.path / ".work" / base
+    return (done[-1] if done else None), store.path / WORK / base
 
 
 def _saved(store, result, work: Path):
@@ -490,7 +491,7 @@ def robust_runs(store) -> pd.DataFrame:
         for p in sorted(Path(store.path).glob("robust_*"))
         if p.is_dir()
     ]
-    folders += [(p, "partial") for p in sorted((Path(store.path) / ".work").glob("robust_*"))]
+    folders += [(p, "partial") for p in sorted((Path(store.path) / WORK).glob("robust_*"))]
     rows = []
     for sub, status in folders:
         path = sub / _CONFIG

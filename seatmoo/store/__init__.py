@@ -12,6 +12,8 @@ variable ``SEATMOO_STORE`` overrides the default) holding one sub-folder per run
             history.parquet         NSGA-II only: the population of every generation
             manifest.json           written last: the run is complete
         .locks/grid-3f2a9c0b17de.lock   held while a process computes that run
+        .work/robust_grid-…/        a robust run in progress (seatmoo.robust_runs), saved
+                                    as a run of the store once complete
 
     A run holds one Parquet file per table of its result (``<name>.parquet`` for each
     name of ``table_names`` of its result class): the store saves and loads every result
@@ -118,7 +120,7 @@ from seatmoo.store.errors import (
     UnreadableFileError,
 )
 from seatmoo.store.identity import NEUTRAL_DEFAULTS, identity, run_id
-from seatmoo.store.result_store import DEFAULT_STORE, STORE_ENV, ResultStore
+from seatmoo.store.result_store import DEFAULT_STORE, STORE_ENV, WORK, ResultStore
 
 __all__ = [
     "ResultStore",
@@ -132,6 +134,7 @@ __all__ = [
     "SchedulerError",
     "DEFAULT_STORE",
     "STORE_ENV",
+    "WORK",
     "NEUTRAL_DEFAULTS",
     "SCHEDULER_TIMEOUT",
     "identity",

@@ -6,6 +6,8 @@ See :mod:`seatmoo.store` for the layout of a store and its guarantees.
 from __future__ import annotations
 
 import contextlib
+import copy
+import datetime
 import os
 import shutil
 import warnings
@@ -14,7 +16,7 @@ from pathlib import Path
 import pandas as pd
 
 from seatmoo._helpers import versions
-from seatmoo.design import DesignSpace
+from seatmoo.design import VARIABLES, DesignSpace
 from seatmoo.excitation import Excitation
 from seatmoo.parallel import parallel_backend
 from seatmoo.parameters import SeatParameters
@@ -43,6 +45,7 @@ from seatmoo.store.files import (
 )
 from seatmoo.store.identity import (
     ABSENT_MEANS,
+    NEUTRAL_DEFAULTS,
     canonical_json,
     flatten_config,
     identity,
@@ -50,12 +53,17 @@ from seatmoo.store.identity import (
     run_id,
 )
 
-__all__ = ["ResultStore", "DEFAULT_STORE", "STORE_ENV"]
+__all__ = ["ResultStore", "DEFAULT_STORE", "STORE_ENV", "WORK"]
 
 #: Folder of the store when none is given and ``SEATMOO_STORE`` is unset.
 DEFAULT_STORE = "seatmoo-store"
 #: Environment variable naming the default store folder.
 STORE_ENV = "SEATMOO_STORE"
+#: Sub-folder of the store holding the work in progress of runs that resume in a folder
+#: of their own and are saved as a run of the store once complete (the robust runs of
+#: :mod:`seatmoo.robust_runs`): ``<store>/.work/<run id>/``, its ``config.json`` the bare
+#: configuration.
+WORK = ".work"
 
 _CONFIG = "config.json"
 _MANIFEST = "manifest.json"
@@ -156,26 +164,42 @@ class ResultStore:
             ``excitation_seed`` of the record; then one column per other identity key
             whose value differs between the listed runs that have it (dotted path, e.g.
             ``params.m`` or ``max_stroke``; a key absent from a kind counts as its value
-            in :data:`~seatmoo.store.identity.ABSENT_MEANS`), so that every difference
-            between two runs shows.
+            in :data:`~seatmoo.store.identity.ABSENT_MEANS`, and a key left out of the
+            identity at its neutral default, :data:`~seatmoo.store.identity.NEUTRAL_DEFAULTS`,
+            as that default), so that every difference between two runs shows: e.g.
+            ``objectives`` (the list of names) when a run has more than SEAT and RS, or
+            ``body`` (``"rigid"`` or the body model's fields) when a run has a body model.
+            Runs in progress in the store's :data:`WORK` folder (the resumable robust
+            runs) are listed as ``"partial"``, ``created`` being when their work folder's
+            configuration was written and ``n_designs`` the designs of the finished grid
+            chunks (unknown, ``<NA>``, for NSGA-II, whose progress is its checkpoint).
         """
         rows = []
         leaves = []
-        for folder in self._run_dirs():
+        folders = [(p, False) for p in self._run_dirs()] + [(p, True) for p in self._work_dirs()]
+        for folder, in_work in folders:
             row = {"id": folder.name, "kind": folder.name.split("-")[0]}
             try:
                 record = read_json(folder / _CONFIG, "run configuration")
-                config = record["config"]
+                # a work folder holds the bare configuration, a run its record
+                config = record if in_work else record["config"]
             except UnreadableFileError:
                 rows.append({**row, "status": "unreadable"})
                 continue
             except (CorruptRunError, KeyError):
                 rows.append({**row, "status": "corrupt"})
                 continue
-            row["created"] = record.get("created")
             row["status"] = "partial"
-            row["n_designs"] = chunk_count(folder, record.get("chunking"))
-            if self._is_complete(folder):
+            if in_work:
+                mtime = (folder / _CONFIG).stat().st_mtime
+                row["created"] = datetime.datetime.fromtimestamp(
+                    mtime, datetime.timezone.utc
+                ).isoformat(timespec="seconds")
+                row["n_designs"] = _work_designs(folder, config)
+            else:
+                row["created"] = record.get("created")
+                row["n_designs"] = chunk_count(folder, record.get("chunking"))
+            if not in_work and self._is_complete(folder):
                 try:
                     manifest = read_json(folder / _MANIFEST, "run manifest")
                     row["status"] = "complete"
@@ -184,21 +208,9 @@ class ResultStore:
                     row["status"] = "unreadable"
                 except CorruptRunError:
                     row["status"] = "corrupt"
-            for key in ("levels", "pop_size", "n_gen", "seed", "weighting"):
-                row[key] = config.get(key)
-            spec = config.get("excitation") or {}
-            row["excitation"] = spec.get("name")
-            for key in ("duration", "fs", "rms"):
-                row[key] = spec.get(key)
-            row["excitation_seed"] = spec.get("seed")
-            try:
-                ident = identity(config, record.get("excitation_sha256"))
-            except ValueError:  # a kind unknown to this version
-                ident = config
-            for path, value in ABSENT_MEANS.items():  # a grid's "no stroke limit"
-                if len(path) == 1:
-                    ident.setdefault(path[0], value)
-            leaves.append((len(rows), flatten_config(ident)))
+            _describe(row, config)
+            sha = None if in_work else record.get("excitation_sha256")
+            leaves.append((len(rows), _listed_leaves(config, sha)))
             rows.append(row)
         # a key distinguishes runs when the runs that have it hold different values (a
         # key of one kind only, with one value, says no more than the kind)
@@ -231,9 +243,20 @@ class ResultStore:
         ]
         table = pd.DataFrame(rows, columns=columns)
         # counts stay integers where a kind has no value (a grid has no seed)
-        counts = ["n_designs", "levels", "pop_size", "n_gen", "seed"]
+        counts = ["n_designs", "levels", "pop_size", "n_gen", "seed", "excitation_seed"]
         table[counts] = table[counts].astype("Int64")
         return table.sort_values(["created", "id"], kind="mergesort", na_position="last")
+
+    def _work_dirs(self) -> list[Path]:
+        """Work folders of runs in progress (:data:`WORK`) that hold a configuration."""
+        work = self.path / WORK
+        if not work.is_dir():
+            return []
+        return sorted(
+            p
+            for p in work.iterdir()
+            if p.is_dir() and parse_run_id(p.name) and (p / _CONFIG).exists()
+        )
 
     def _resolve(self, run_id: str) -> Path:
         folder = self.path / run_id
@@ -271,6 +294,12 @@ class ResultStore:
             If the run's kind is unknown to this version; the message says how to compute
             it again.
         """
+        work = self.path / WORK / run_id
+        if parse_run_id(run_id) and not (self.path / run_id).is_dir() and work.is_dir():
+            raise CorruptRunError(
+                f"run {run_id} in {work} is not complete; it was interrupted: run the same "
+                "command again to resume it"
+            )
         folder = self._resolve(run_id)
         if not self._is_complete(folder):
             raise CorruptRunError(
@@ -714,6 +743,65 @@ class ResultStore:
                     atomic_write(folder / _CONFIG, json_bytes(record))
                 self._finish(folder, result)
         return self.load(folder.name)
+
+
+def _describe(row: dict, config: dict) -> None:
+    """The columns of :meth:`ResultStore.runs` that every kind has, from a configuration."""
+    for key in ("levels", "pop_size", "n_gen", "seed", "weighting"):
+        row[key] = config.get(key)
+    spec = config.get("excitation") or {}
+    row["excitation"] = spec.get("name")
+    for key in ("duration", "fs", "rms"):
+        row[key] = spec.get(key)
+    row["excitation_seed"] = spec.get("seed")
+
+
+def _listed_leaves(config: dict, sha: str | None) -> dict:
+    """The identity of a run as :meth:`ResultStore.runs` compares it: dotted leaves.
+
+    Keys a kind lacks count as their :data:`ABSENT_MEANS` value; keys of the kind left out
+    at their neutral default (:data:`NEUTRAL_DEFAULTS`) count as that default. A key whose
+    neutral default is a single value (``levelling``, ``body``) stays one leaf, so that
+    ``"rigid"`` and a body model's fields are one column.
+    """
+    try:
+        ident = identity(config, sha)
+        keys = set(result_kind(config.get("kind")).identity_keys)
+    except ValueError:  # a kind unknown to this version
+        ident, keys = copy.deepcopy(config), set()
+    for path, value in ABSENT_MEANS.items():  # a grid's "no stroke limit"
+        if len(path) == 1:
+            ident.setdefault(path[0], value)
+    for path, value in NEUTRAL_DEFAULTS.items():
+        if path[0] not in keys:
+            continue
+        node = ident
+        for key in path[:-1]:
+            node = node.get(key) if isinstance(node, dict) else None
+        if isinstance(node, dict):
+            node.setdefault(path[-1], copy.deepcopy(value))
+    whole = {
+        path[0]
+        for path, value in NEUTRAL_DEFAULTS.items()
+        if len(path) == 1 and not isinstance(value, (dict, list))
+    }
+    leaves = flatten_config({k: v for k, v in ident.items() if k not in whole})
+    leaves.update({k: ident[k] for k in whole if k in ident})
+    return leaves
+
+
+def _work_designs(folder: Path, config: dict):
+    """Designs of the finished chunks of a robust grid in progress; None for NSGA-II."""
+    size_file = folder / "chunk_size.json"
+    levels = config.get("levels")
+    if config.get("kind") != "robust_grid" or not size_file.is_file() or levels is None:
+        return None
+    try:
+        size = read_json(size_file, "chunk size")["chunk_size"]
+    except (StoreError, KeyError, TypeError):
+        return None
+    chunking = {"n_designs": int(levels) ** len(VARIABLES), "chunk_size": int(size)}
+    return chunk_count(folder, chunking)
 
 
 def _diff(a, b) -> str:
