@@ -26,7 +26,11 @@ examples:
                                        after an interruption run it again)
   seatmoo grid --levels 5 --duration 10    a quick, coarse grid on a short record
   seatmoo grid --scheduler tcp://host:8786 evaluate on a running Dask cluster
+  seatmoo grid --levels 5 --objectives seat rs vdv_ratio
+                                       a third objective: the front over all three
   seatmoo nsga2 --seed 1 --pop-size 40 --n-gen 25
+  seatmoo nsga2 --body child           the child as a body with a damped mode on the
+                                       seat, not the paper's rigid mass
   seatmoo runs                         list the stored runs and their ids
   seatmoo compare nsga2-... grid-...   hypervolume, IGD+, GD+, epsilon of the fronts
   seatmoo plot grid-... --out grid.png
@@ -87,6 +91,33 @@ def _add_run_options(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def _add_model_options(parser: argparse.ArgumentParser, *, objectives: bool) -> None:
+    """``--body`` and, where the run records them, ``--objectives`` (library registries)."""
+    from seatmoo.body import BODY_NAMES
+    from seatmoo.metrics import OBJECTIVES
+
+    group = parser.add_argument_group("model and objectives (default: the paper's)")
+    group.add_argument(
+        "--body",
+        choices=BODY_NAMES,
+        default="rigid",
+        help="load on the suspension: the paper's rigid mass, or the child as a body "
+        "(seatmoo.body); default rigid, e.g. --body child",
+    )
+    if objectives:
+        group.add_argument(
+            "--objectives",
+            nargs="+",
+            choices=tuple(OBJECTIVES),
+            metavar="NAME",
+            default=None,
+            help="objectives of the study, in order, the front taken over all of them "
+            f"(seatmoo.metrics.OBJECTIVES: {', '.join(OBJECTIVES)}); default seat rs, "
+            "e.g. --objectives seat rs vdv_ratio. With --body other than rigid only "
+            "seat and rs",
+        )
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``seatmoo`` command."""
     parser = argparse.ArgumentParser(
@@ -114,6 +145,7 @@ def build_parser() -> argparse.ArgumentParser:
         help=f"designs per stored chunk ({DEFAULT_CHUNK}); kept when resuming",
     )
     _add_run_options(grid)
+    _add_model_options(grid, objectives=True)
 
     nsga2 = sub.add_parser(
         "nsga2",
@@ -126,6 +158,8 @@ def build_parser() -> argparse.ArgumentParser:
     nsga2.add_argument("--pop-size", type=int, default=40, help="population size (40)")
     nsga2.add_argument("--n-gen", type=int, default=25, help="generations (25)")
     _add_run_options(nsga2)
+    # a stored NSGA-II run records SEAT and RS (seatmoo.nsga.run_nsga2): no --objectives
+    _add_model_options(nsga2, objectives=False)
 
     runs = sub.add_parser(
         "runs",
@@ -179,7 +213,9 @@ def _add_robust(sub) -> None:
         help="robust grid or NSGA-II over a scenario set (children x records)",
         description="Designs judged over the children of a seat group (WHO weight-for-age "
         "quantiles) times noise records; objectives aggregated over the scenarios. Runs are "
-        "kept in the store (work in progress in <store>/.work/) and resume after an interruption.",
+        "kept in the store (work in progress in <store>/.work/) and resume after an "
+        "interruption. Stored robust runs record SEAT and RS of the rigid mass: the "
+        "--objectives and --body of grid and nsga2 have no counterpart here.",
     )
     robust.add_argument("kind", choices=("grid", "nsga2"), help="grid or NSGA-II")
     robust.add_argument("--group", default="R44-I", choices=sorted(GROUPS), help="seat group")
@@ -380,9 +416,18 @@ def _run(args, store) -> int:
         "recompute": args.recompute,
         "scheduler": args.scheduler,
         "wait": not args.no_wait,
+        "body": args.body,
     }
     if args.command == "grid":
-        result = store.grid(args.levels, chunk_size=args.chunk_size, **common)
+        objectives = ("seat", "rs") if args.objectives is None else tuple(args.objectives)
+        # the Problem refuses what the simulator cannot run (a body model with extra
+        # objectives) before the store starts a run folder that could never complete
+        from seatmoo.problem import SeatSuspensionProblem
+
+        SeatSuspensionProblem(common["excitation"], objectives=objectives, body=args.body)
+        result = store.grid(
+            args.levels, chunk_size=args.chunk_size, objectives=objectives, **common
+        )
     else:
         result = store.nsga2(seed=args.seed, pop_size=args.pop_size, n_gen=args.n_gen, **common)
     print(
@@ -400,12 +445,31 @@ def _runs(store) -> int:
     if table.empty:
         print(f"no runs in {store.path}")
     else:
+        if "body" in table:
+            table["body"] = table["body"].map(_body_label)
         print(table.to_string(index=False))
     robust = robust_runs(store)
     if not robust.empty:
         print("\nrobust runs (scenario sets):")
         print(robust.to_string(index=False))
     return 0
+
+
+def _body_label(value):
+    """A stored body model shown by its name in the library (``--body``), if it has one."""
+    from seatmoo.body import BODY_NAMES, resolve_body
+    from seatmoo.store.identity import canonical_json
+
+    if not isinstance(value, dict):
+        return value  # "rigid", or no body key in this kind of run
+    try:
+        model = resolve_body(value)
+    except (TypeError, ValueError):  # fields of another version: shown as stored
+        return canonical_json(value)
+    for name in BODY_NAMES:
+        if resolve_body(name) == model:  # compares the physics, not the label
+            return name
+    return canonical_json(value)
 
 
 def _compare(args, store) -> int:

@@ -1,0 +1,190 @@
+"""``--objectives`` and ``--body`` of ``seatmoo grid`` / ``seatmoo nsga2``, end to end."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from conftest import snapshot
+
+import seatmoo
+from seatmoo import metrics
+from seatmoo.body import BODY_NAMES, body_config
+from seatmoo.cli import main
+from seatmoo.store import ResultStore
+
+# A 4 s record (the shortest band_limited_noise allows) and 2 levels (16 designs) keep
+# each run to about a second once the kernels are compiled.
+SHORT = ["--duration", "4", "--quiet", "--n-jobs", "1"]
+EXTRA = ["vdv_ratio", "mtvv"]
+
+
+@pytest.fixture
+def store(tmp_path):
+    return str(tmp_path / "store")
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def run_id(capsys, *argv):
+    code, out, err = run(capsys, *argv)
+    assert code == 0, err
+    return out.split(":")[0]
+
+
+def test_help_shows_the_choices_of_the_registries_and_an_example(capsys):
+    with pytest.raises(SystemExit):
+        main(["grid", "--help"])
+    text = " ".join(capsys.readouterr().out.split())  # argparse wraps the lines
+    assert "--objectives NAME [NAME ...]" in text and "--body {rigid,child}" in text
+    assert "--objectives seat rs vdv_ratio" in text and "--body child" in text
+    for name in metrics.OBJECTIVES:
+        assert name in text, name
+    assert "{" + ",".join(BODY_NAMES) + "}" in text
+    with pytest.raises(SystemExit):
+        main(["nsga2", "--help"])
+    text = capsys.readouterr().out
+    assert "--body" in text and "--objectives" not in text  # NSGA-II runs store SEAT, RS
+    with pytest.raises(SystemExit):
+        main(["--help"])
+    epilog = capsys.readouterr().out
+    assert "seatmoo grid --levels 5 --objectives seat rs vdv_ratio" in epilog
+    assert "seatmoo nsga2 --body child" in epilog
+
+
+def test_default_options_keep_the_run_id(capsys, store):
+    plain = ["grid", "--levels", "2", "--store", store, *SHORT]
+    first = run_id(capsys, *plain)
+    explicit = run_id(capsys, *plain, "--objectives", "seat", "rs", "--body", "rigid")
+    assert explicit == first
+    assert ResultStore(store).runs()["id"].tolist() == [first]  # reused, not recomputed
+    config = json.loads((Path(store) / first / "config.json").read_text())["config"]
+    assert "body" not in config and config["objectives"] == ["seat", "rs"]
+    nsga = ["nsga2", "--pop-size", "6", "--n-gen", "2", "--store", store, *SHORT]
+    assert run_id(capsys, *nsga) == run_id(capsys, *nsga, "--body", "rigid")
+    assert len(ResultStore(store).runs()) == 2
+    # with nothing but default runs, runs() shows no column of the new options
+    assert not {"objectives", "body"} & set(ResultStore(store).runs())
+
+
+def test_extra_objectives_are_stored_listed_plotted_and_compared(capsys, store, tmp_path):
+    base = ["grid", "--levels", "2", "--store", store, *SHORT]
+    plain = run_id(capsys, *base)
+    extra = run_id(capsys, *base, "--objectives", "seat", "rs", *EXTRA)
+    assert extra != plain
+    result = ResultStore(store).load(extra)
+    assert result.config["objectives"] == ["seat", "rs", *EXTRA]
+    table = result.to_pandas()
+    ok = table[table["status"] == "ok"]
+    assert len(ok) == 16
+    for name in EXTRA:
+        values = ok[name].to_numpy()
+        assert np.isfinite(values).all() and (values > 0).all(), name
+    # the streamed values are those of the reference functions on recorded histories: at
+    # 200 Hz the kernel weighs exactly the recorded samples with the same filter, only the
+    # order of the sums differs (1e-12 relative, as in tests/test_streamed_objectives.py)
+    record = result.excitation()
+    for i in (0, 7, 15):
+        row = table.iloc[i]
+        design = row[["d_s", "delta", "d_o", "F_c"]].to_numpy(dtype=float)
+        reference = metrics.objective_values(seatmoo.simulate_history(design, record), EXTRA)
+        for name in EXTRA:
+            assert row[name] == pytest.approx(reference[name], rel=1e-12), (i, name)
+    # SEAT and RS are those of the plain run: asking for more changes no bit of them
+    plain_table = ResultStore(store).load(plain).to_pandas()
+    for name in ("seat", "rs"):
+        assert table[name].equals(plain_table[name]), name
+
+    code, out, _ = run(capsys, "runs", "--store", store)
+    assert code == 0
+    header, *rows = out.splitlines()
+    assert "objectives" in header.split()
+    (line,) = [r for r in rows if r.startswith(extra)]
+    assert "vdv_ratio" in line and "mtvv" in line
+    listed = ResultStore(store).runs().set_index("id")["objectives"]
+    assert listed[plain] == ["seat", "rs"] and listed[extra] == ["seat", "rs", *EXTRA]
+
+    image = tmp_path / "extra.png"
+    assert run(capsys, "plot", extra, "--store", store, "--out", str(image))[0] == 0
+    assert image.stat().st_size > 0
+    code, out, err = run(capsys, "compare", extra, "--store", store)
+    assert code == 0 and "hypervolume" in out, err
+    # the fronts answer different problems: refused, naming the objectives
+    code, out, err = run(capsys, "compare", extra, plain, "--store", store)
+    assert code == 2 and "objectives" in err and len(err.strip().splitlines()) == 1
+    code, out, err = run(capsys, "compare", extra, plain, "--store", store, "--allow-mismatch")
+    assert code == 0 and "objectives" in out, err
+
+
+def test_body_changes_seat_and_is_listed_and_compared(capsys, store, tmp_path):
+    base = ["--store", store, *SHORT]
+    rigid = run_id(capsys, "grid", "--levels", "2", *base)
+    child = run_id(capsys, "grid", "--levels", "2", *base, "--body", "child")
+    child_nsga = run_id(
+        capsys, "nsga2", "--pop-size", "6", "--n-gen", "2", *base, "--body", "child"
+    )
+    assert len({rigid, child, child_nsga}) == 3
+    store_ = ResultStore(store)
+    result = store_.load(child)
+    assert result.config["body"] == body_config("child")
+    assert store_.load(child_nsga).config["body"] == body_config("child")
+    # the stored table is the library's own simulation of the body model, bit for bit
+    table = result.to_pandas()
+    designs = table[["d_s", "delta", "d_o", "F_c"]].to_numpy()
+    direct = seatmoo.simulate(designs, result.excitation(), body="child")
+    assert table["seat"].equals(direct["seat"]) and table["rs"].equals(direct["rs"])
+    assert {"body_seat", "body_rms_w"} <= set(table)
+    # and a body is another load than the rigid mass: its mode (7.1 Hz, 70 % of the
+    # child's mass) moves against the pan, and SEAT changes for every design (by 5-22 %
+    # on this record; 1 % is far above the last bits of two integrations)
+    rigid_seat = store_.load(rigid).to_pandas()["seat"].to_numpy()
+    change = np.abs(table["seat"].to_numpy() / rigid_seat - 1.0)
+    assert np.isfinite(change).all() and change.min() > 0.01, change
+
+    code, out, _ = run(capsys, "runs", "--store", store)
+    assert code == 0
+    header, *rows = out.splitlines()
+    assert "body" in header.split()
+    shown = {r.split()[0]: r.split() for r in rows}
+    assert "rigid" in shown[rigid] and "child" in shown[child] and "child" in shown[child_nsga]
+
+    code, out, err = run(capsys, "compare", child_nsga, child, "--store", store)
+    assert code == 0 and f"reference front: {child}" in out, err
+    code, out, err = run(capsys, "compare", child_nsga, rigid, "--store", store)
+    assert code == 2 and "body" in err and len(err.strip().splitlines()) == 1
+    image = tmp_path / "child.png"
+    assert run(capsys, "plot", child_nsga, "--store", store, "--out", str(image))[0] == 0
+    assert image.stat().st_size > 0
+
+
+def test_unsupported_combinations_are_one_line_errors(capsys, store):
+    run_id(capsys, "grid", "--levels", "2", "--store", store, *SHORT)
+    before = snapshot(store)
+    grid = ["grid", "--levels", "2", "--store", store, *SHORT]
+    # the body model's kernel streams no extra objective: refused before a run folder
+    code, out, err = run(capsys, *grid, "--body", "child", "--objectives", "seat", "rs", "mtvv")
+    assert code == 2 and out == "" and "Traceback" not in err
+    assert err.startswith("seatmoo: error: with a body model the objectives are SEAT and RS")
+    assert len(err.strip().splitlines()) == 1
+    code, _, err = run(capsys, *grid, "--objectives", "seat", "seat")
+    assert code == 2 and err.startswith("seatmoo: error: objectives must not repeat")
+    assert snapshot(store) == before  # nothing written
+    # names outside the registry and options a command has not are parser errors
+    for argv in (
+        [*grid, "--objectives", "comfort"],
+        [*grid, "--body", "adult"],
+        ["nsga2", "--store", store, "--objectives", "seat", "rs", "vdv_ratio"],
+        ["robust", "grid", "--store", store, "--body", "child"],
+    ):
+        with pytest.raises(SystemExit) as info:
+            main(argv)
+        assert info.value.code == 2, argv
+        err = capsys.readouterr().err
+        assert "error:" in err and "Traceback" not in err, argv
+    assert snapshot(store) == before
