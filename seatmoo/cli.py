@@ -94,7 +94,7 @@ def _add_run_options(parser: argparse.ArgumentParser) -> None:
 def _add_model_options(parser: argparse.ArgumentParser, *, objectives: bool) -> None:
     """``--body`` and, where the run records them, ``--objectives`` (library registries)."""
     from seatmoo.body import BODY_NAMES
-    from seatmoo.metrics import OBJECTIVES
+    from seatmoo.metrics import BODY_OBJECTIVES, OBJECTIVES
 
     group = parser.add_argument_group("model and objectives (default: the paper's)")
     group.add_argument(
@@ -113,8 +113,8 @@ def _add_model_options(parser: argparse.ArgumentParser, *, objectives: bool) -> 
             default=None,
             help="objectives of the study, in order, the front taken over all of them "
             f"(seatmoo.metrics.OBJECTIVES: {', '.join(OBJECTIVES)}); default seat rs, "
-            "e.g. --objectives seat rs vdv_ratio. With --body other than rigid only "
-            "seat and rs",
+            "e.g. --objectives seat rs vdv_ratio. Those of the child's body "
+            f"({', '.join(BODY_OBJECTIVES)}) need --body other than rigid",
         )
 
 
@@ -420,8 +420,8 @@ def _run(args, store) -> int:
     }
     if args.command == "grid":
         objectives = ("seat", "rs") if args.objectives is None else tuple(args.objectives)
-        # the Problem refuses what the simulator cannot run (a body model with extra
-        # objectives) before the store starts a run folder that could never complete
+        # the Problem refuses what the simulator cannot run (an objective of the child's
+        # body on the rigid mass) before the store starts a run folder
         from seatmoo.problem import SeatSuspensionProblem
 
         SeatSuspensionProblem(common["excitation"], objectives=objectives, body=args.body)

@@ -167,11 +167,11 @@ def test_unsupported_combinations_are_one_line_errors(capsys, store):
     run_id(capsys, "grid", "--levels", "2", "--store", store, *SHORT)
     before = snapshot(store)
     grid = ["grid", "--levels", "2", "--store", store, *SHORT]
-    # the body model's kernel streams no extra objective: refused before a run folder
-    code, out, err = run(capsys, *grid, "--body", "child", "--objectives", "seat", "rs", "mtvv")
+    # an objective of the child's body on the rigid mass: refused before a run folder
+    code, out, err = run(capsys, *grid, "--objectives", "seat", "body_band_rms_4_10")
     assert code == 2 and out == "" and "Traceback" not in err
-    assert err.startswith("seatmoo: error: with a body model the objectives are SEAT and RS")
-    assert len(err.strip().splitlines()) == 1
+    assert err.startswith("seatmoo: error: the objectives ['body_band_rms_4_10'] are of the ")
+    assert "need a body model" in err and len(err.strip().splitlines()) == 1
     code, _, err = run(capsys, *grid, "--objectives", "seat", "seat")
     assert code == 2 and err.startswith("seatmoo: error: objectives must not repeat")
     assert snapshot(store) == before  # nothing written
@@ -188,3 +188,8 @@ def test_unsupported_combinations_are_one_line_errors(capsys, store):
         err = capsys.readouterr().err
         assert "error:" in err and "Traceback" not in err, argv
     assert snapshot(store) == before
+    # with the body model the extras and the body's objectives are streamed
+    code, out, err = run(
+        capsys, *grid, "--body", "child", "--objectives", "seat", "mtvv", "body_band_rms_4_10"
+    )
+    assert code == 0, err
