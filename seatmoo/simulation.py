@@ -460,8 +460,8 @@ def simulate_batch(
     -------
     pandas.DataFrame
         One row per input row, in order: the columns of :func:`simulate`, SEAT relative
-        to the row's own record, then ``record_index`` and ``params_index``, then the
-        extra objectives.
+        to the row's own record, then ``record_index`` and ``params_index``, then
+        :data:`BODY_COLUMNS` with a body model, then the extra objectives.
 
     Raises
     ------
