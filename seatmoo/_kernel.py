@@ -16,22 +16,28 @@ the velocity changes sign, at the extremum of the cubic Hermite interpolant of `
 (:func:`turning_point`). Memory is O(T) for the input record and O(1) per design: no
 design-by-time array exists.
 
-Designs run in pairs whose RK4 stages are interleaved (:func:`run_pair`), so that the
-processor overlaps two independent dependency chains. The substep count is chosen per
+Designs run in groups of four (:data:`GROUP`, :func:`run_group`): the four *lanes*
+advance stage by stage, so that the processor overlaps four independent dependency
+chains, and the eight exponentials of the friction laws at a stage are evaluated as two
+4-lane vectors (:func:`seatmoo._exp.exp4`; each lane bit for bit the scalar
+:func:`seatmoo._exp.exp` of the force laws). The substep count is chosen per
 design from the trajectory itself: every :data:`CHECK_EVERY` steps, the largest slopes
 ``|dF/dv|`` and ``|dF/dr|`` of the force laws over the velocity and displacement range
 visited so far bound the local eigenvalues, ``|lambda| <= c/m + sqrt(k/m)``; if
 ``H/n_sub * |lambda|`` exceeds :data:`Z_TARGET`, the design restarts from rest with
 enough substeps. A design's final run therefore satisfies the step limit over its whole
-trajectory. Every choice depends on the design alone and each design performs the same
-floating-point operations whatever its partner, so results are identical however the
-designs are chunked, ordered or paired.
+trajectory. Every choice depends on the design alone, a lane that needs fewer substeps
+than another in a step keeps its state through the others' extra substeps, and each
+design performs the same floating-point operations whatever the other lanes, so results
+are identical however the designs are chunked, ordered or grouped.
 
-The seat acceleration sample fed to the weighting filter (and to anything else that is
-accumulated over the record) is formed in one place, :func:`_accumulate`. The objectives
-beyond SEAT and RS (VDV, MTVV, peak, 4-10 Hz band r.m.s., end-stop contact) are streamed
-there and in :func:`_stroke_point` into a per-design state (:func:`extra_state`: a few
-scalars, the band filter's states and, for MTVV, a ring of one running window); without
+The seat acceleration ``-(F + f0)/m`` is fed to the weighting filter at the step ends
+(:func:`weigh4`, the four lanes at once) and at the filter points inside a step of a slow
+record (:func:`weigh`, lane by lane); one design's point is fed by :func:`_accumulate` (used by the
+body kernel). The objectives beyond SEAT and RS (VDV, MTVV, peak, 4-10 Hz band r.m.s.,
+end-stop contact) are streamed from each weighted point by :func:`stream_extra` and
+:func:`_stroke_point` into a per-design state (:func:`extra_state`: a few scalars, the
+band filter's states and, for MTVV, a ring of one running window); without
 that state (``None``) numba compiles the batch apart with those branches removed.
 """
 
@@ -42,10 +48,12 @@ import math
 import numpy as np
 from numba import njit
 
+from seatmoo._exp import exp4
 from seatmoo.forces import (
     design_coefficients,
     position_force_eval,
-    total_eval,
+    total_exponents,
+    total_from_exponentials,
     velocity_force_eval,
 )
 from seatmoo.parameters import PARAMETER_INDEX
@@ -61,8 +69,10 @@ Z_TARGET = 2.0
 #: Half-width, in units of ``V_coul``, of the velocity zone where the friction law's
 #: ``tanh`` turns over (tanh(3) = 0.995).
 FRICTION_ZONE = 3.0
-#: Largest velocity change per substep inside that zone, in units of ``V_coul``.
-SWEEP_FRACTION = 0.5
+#: Largest velocity change per substep inside that zone, in units of ``V_coul`` (measured
+#: on 200 random designs against the same signal at 4 kHz: 1.0 leaves the SEAT errors as
+#: they are at 0.5 and moves the largest RS error from 0.006 % to 0.009 %, for 8 % less work).
+SWEEP_FRACTION = 1.0
 #: Substeps of an interval that may cross a bumper threshold (a kink of the force law).
 N_KINK = 8
 #: Most substeps per sample interval before a design is declared too stiff.
@@ -314,6 +324,33 @@ def weigh(x, z1, z2, sos):
     return x
 
 
+@njit(cache=True, nogil=True, inline="always")
+def weigh4(x, z1, z2, sos):
+    """:func:`weigh` for four lanes at once: ``x`` a 4-tuple, lane ``q``'s states ``z1[:, q]``.
+
+    The same operations as :func:`weigh` lane by lane (the same bits), written out so that
+    the compiler evaluates the four lanes as one vector.
+    """
+    for s in range(sos.shape[0]):
+        b0, b1, b2, a1, a2 = sos[s, 0], sos[s, 1], sos[s, 2], sos[s, 4], sos[s, 5]
+        y = (
+            b0 * x[0] + z1[s, 0],
+            b0 * x[1] + z1[s, 1],
+            b0 * x[2] + z1[s, 2],
+            b0 * x[3] + z1[s, 3],
+        )
+        z1[s, 0] = b1 * x[0] - a1 * y[0] + z2[s, 0]
+        z1[s, 1] = b1 * x[1] - a1 * y[1] + z2[s, 1]
+        z1[s, 2] = b1 * x[2] - a1 * y[2] + z2[s, 2]
+        z1[s, 3] = b1 * x[3] - a1 * y[3] + z2[s, 3]
+        z2[s, 0] = b2 * x[0] - a2 * y[0]
+        z2[s, 1] = b2 * x[1] - a2 * y[1]
+        z2[s, 2] = b2 * x[2] - a2 * y[2]
+        z2[s, 3] = b2 * x[3] - a2 * y[3]
+        x = y
+    return x
+
+
 # Layout of the streamed-objective state of one design (see :func:`extra_state`).
 X_SUM4 = 0  #: sum of the weighted seat acceleration to the fourth power [m^4/s^8]
 X_PEAK = 1  #: largest |weighted seat acceleration| [m/s^2]
@@ -346,40 +383,59 @@ def extra_state(n_band_sections, window):
 
 
 @njit(cache=True, nogil=True, inline="always")
+def stream_extra(x, seat_acc, count, ex, band):
+    """Stream one weighted point ``x`` (of the seat acceleration ``seat_acc``) [m/s^2].
+
+    ``ex`` is the design's streamed-objective state (:func:`extra_state` long, laid out as
+    the ``X_*`` indices): the band-pass ``band``'s states advance always; after the
+    warmup (``count``) the fourth power and peak of ``x``, the square of ``seat_acc``
+    through the band-pass and the largest sum of squares over the last ``window`` points
+    (a ring of squares at the end of ``ex``) are accumulated.
+    """
+    nb = band.shape[0]
+    y = weigh(seat_acc, ex[N_EXTRA : N_EXTRA + nb], ex[N_EXTRA + nb : N_EXTRA + 2 * nb], band)
+    if count:
+        x2 = x * x
+        ex[X_SUM4] += x2 * x2
+        ex[X_PEAK] = max(ex[X_PEAK], abs(x))
+        ex[X_BAND_SQ] += y * y
+        ring = ex[N_EXTRA + 2 * nb :]
+        window = ring.shape[0]
+        fed = int(ex[X_FED])
+        slot = fed % window
+        total = ex[X_WINDOW_SUM] + x2 - ring[slot]  # ring[slot]: 0 until filled once
+        ring[slot] = x2
+        ex[X_WINDOW_SUM] = total
+        ex[X_FED] = fed + 1
+        if fed + 1 >= window:
+            ex[X_WINDOW_MAX] = max(ex[X_WINDOW_MAX], total)
+
+
+@njit(cache=True, nogil=True, inline="always")
 def _accumulate(seat_acc, z1, z2, sos, sum_sq, count, ex, band):
     """Feed one seat-acceleration sample [m/s^2] to the accumulated objectives.
 
     The filter states always advance; the weighted sample's square is added only when
-    ``count`` (after the warmup). Every quantity streamed over the record is accumulated
-    here. ``ex`` is the design's streamed-objective state (None: only SEAT, no extra
-    work, the branch pruned at compile time; else :func:`extra_state` long, laid out as
-    the ``X_*`` indices): the weighted sample's fourth power and peak, the square of the
-    sample through the band-pass
-    ``band`` (its states after the scalars) and the largest sum of squares over the last
-    ``window`` points (a ring of squares at the end of ``ex``).
+    ``count`` (after the warmup). ``ex`` is the design's streamed-objective state
+    (:func:`stream_extra`), or None: only SEAT, no extra work, the branch pruned at
+    compile time. Returns the new sum of squares.
     """
     x = weigh(seat_acc, z1, z2, sos)
     if count:
         sum_sq += x * x
     if ex is not None:  # pruned at compile time when None
-        nb = band.shape[0]
-        y = weigh(seat_acc, ex[N_EXTRA : N_EXTRA + nb], ex[N_EXTRA + nb : N_EXTRA + 2 * nb], band)
-        if count:
-            x2 = x * x
-            ex[X_SUM4] += x2 * x2
-            ex[X_PEAK] = max(ex[X_PEAK], abs(x))
-            ex[X_BAND_SQ] += y * y
-            ring = ex[N_EXTRA + 2 * nb :]
-            window = ring.shape[0]
-            fed = int(ex[X_FED])
-            slot = fed % window
-            total = ex[X_WINDOW_SUM] + x2 - ring[slot]  # ring[slot]: 0 until filled once
-            ring[slot] = x2
-            ex[X_WINDOW_SUM] = total
-            ex[X_FED] = fed + 1
-            if fed + 1 >= window:
-                ex[X_WINDOW_MAX] = max(ex[X_WINDOW_MAX], total)
+        stream_extra(x, seat_acc, count, ex, band)
     return sum_sq
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _feed_row(seat_acc, Z1, Z2, q, sos, sums, count, EX, band):
+    """:func:`_accumulate` for lane ``q`` of a group (its states in columns ``q``)."""
+    x = weigh(seat_acc, Z1[:, q], Z2[:, q], sos)
+    if count:
+        sums[q] += x * x
+    if EX is not None:  # pruned at compile time when None
+        stream_extra(x, seat_acc, count, EX[q], band)
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -425,7 +481,7 @@ def turning_point(r0, v0, r1, v1, dt):
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _interval_substeps(a_k, h, F, r, v, inv_m, c, v_coul, n_sub):
+def _interval_substeps(a_k, h, F, r, v, inv_m, g1, g2, v_coul, n_sub):
     """Substeps of one step of length ``h``: ``n_sub``, more near the laws' kinks.
 
     Where the velocity may sweep through the friction's sharp zone, each substep changes
@@ -438,16 +494,9 @@ def _interval_substeps(a_k, h, F, r, v, inv_m, c, v_coul, n_sub):
     if abs(v) - sweep < FRICTION_ZONE * v_coul:
         n_k = max(n_k, min(N_SUB_MAX, int(math.ceil(sweep / (SWEEP_FRACTION * v_coul)))))
     reach = 1.5 * (abs(v) * h + 0.5 * acc_rel * h * h)  # predicted |dr|, with margin
-    if abs(abs(r) - c[1]) < reach or abs(abs(r) - c[2]) < reach:
+    if abs(abs(r) - g1) < reach or abs(abs(r) - g2) < reach:
         n_k = max(n_k, N_KINK)
     return n_k
-
-
-@njit(cache=True, nogil=True, inline="always")
-def _stage(r, v, kr, kv, frac, a_t, c, inv_m, f0):
-    """RK4 stage slope at ``(r + frac kr, v + frac kv)``: returns ``(dr/dt, dv/dt)``."""
-    vs = v + frac * kv
-    return vs, -a_t - (total_eval(r + frac * kr, vs, c) + f0) * inv_m
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -455,219 +504,332 @@ def rk4_combine(y, dt, k1, k2, k3, k4):
     return y + dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
 
 
-@njit(cache=True, nogil=True, inline="always")
-def _check(k, n_steps, H, r, v, F, v_abs, r_abs, checked, c, m, n_sub):
-    """Status after a step, and the substeps needed (for ``STATUS_RESTART``).
+# ------------------------------------------------------------------ four designs at once
+#: Designs integrated side by side by :func:`run_group`.
+GROUP = 4
 
-    ``checked`` is the visited range ``(v_abs, r_abs)`` of the last slope scan; the scan
-    is repeated only when the range has grown since (the bound depends on nothing else).
-    Returns ``(status, needed, checked)``.
+
+@njit(cache=True, nogil=True, inline="always")
+def _forces4(r, v, c, f0):
+    """Suspension force plus constant force [N] of the four lanes at ``(r, v)``.
+
+    The lanes' eight exponentials are evaluated as two 4-lane vectors
+    (:func:`seatmoo._exp.exp4`); each lane's force equals ``total_eval(r, v, c) + f0``
+    bit for bit (:func:`seatmoo.forces.total_from_exponentials`).
     """
-    if not (math.isfinite(r) and math.isfinite(v) and math.isfinite(F)):
-        return STATUS_NONFINITE, 0, checked
-    if r_abs > R_LIMIT or v_abs > V_LIMIT:
-        return STATUS_OUT_OF_BOUNDS, 0, checked
-    if (k % CHECK_EVERY == CHECK_EVERY - 1 or k == n_steps - 1) and (
-        v_abs > checked[0] or r_abs > checked[1]
-    ):
-        checked = (v_abs, r_abs)
-        needed = required_substeps(H, v_abs, r_abs, c, m)
-        if needed > n_sub:
-            return STATUS_RESTART, needed, checked
-    return STATUS_OK, 0, checked
+    s0, t0 = total_exponents(v[0], c[0])
+    s1, t1 = total_exponents(v[1], c[1])
+    s2, t2 = total_exponents(v[2], c[2])
+    s3, t3 = total_exponents(v[3], c[3])
+    e0, g0, e1, g1 = exp4(s0, t0, s1, t1)
+    e2, g2, e3, g3 = exp4(s2, t2, s3, t3)
+    return (
+        total_from_exponentials(r[0], v[0], c[0], e0, g0) + f0[0],
+        total_from_exponentials(r[1], v[1], c[1], e1, g1) + f0[1],
+        total_from_exponentials(r[2], v[2], c[2], e2, g2) + f0[2],
+        total_from_exponentials(r[3], v[3], c[3], e3, g3) + f0[3],
+    )
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _axpy4(y, a, x):
+    """``y + a x`` lane by lane."""
+    return (y[0] + a[0] * x[0], y[1] + a[1] * x[1], y[2] + a[2] * x[2], y[3] + a[3] * x[3])
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _accel4(a, F, inv_m):
+    """Relative acceleration ``-a - F/m`` lane by lane [m/s^2]."""
+    return (
+        -a[0] - F[0] * inv_m[0],
+        -a[1] - F[1] * inv_m[1],
+        -a[2] - F[2] * inv_m[2],
+        -a[3] - F[3] * inv_m[3],
+    )
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _stage4(r, v, kr, kv, frac, a_t, c, inv_m, f0):
+    """RK4 stage slopes of the four lanes at ``(r + frac kr, v + frac kv)``."""
+    vs = _axpy4(v, frac, kv)
+    return vs, _accel4(a_t, _forces4(_axpy4(r, frac, kr), vs, c, f0), inv_m)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _combine4(y, dt, k1, k2, k3, k4):
+    return (
+        rk4_combine(y[0], dt[0], k1[0], k2[0], k3[0], k4[0]),
+        rk4_combine(y[1], dt[1], k1[1], k2[1], k3[1], k4[1]),
+        rk4_combine(y[2], dt[2], k1[2], k2[2], k3[2], k4[2]),
+        rk4_combine(y[3], dt[3], k1[3], k2[3], k3[3], k4[3]),
+    )
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _pick4(do, new, old):
+    """``new`` in the lanes that took the substep, ``old`` elsewhere."""
+    return (
+        new[0] if do[0] else old[0],
+        new[1] if do[1] else old[1],
+        new[2] if do[2] else old[2],
+        new[3] if do[3] else old[3],
+    )
 
 
 @njit(cache=True, nogil=True)
-def run_pair(
-    CA,
-    CB,
+def _refined_base(C, i0, j, k, span):
+    """Base acceleration at the middle and the end of substep ``j`` of ``k`` of a step."""
+    du = span / max(k, 1)
+    return base_at(C, i0, (j + 0.5) * du, span), base_at(C, i0, (j + 1.0) * du, span)
+
+
+@njit(cache=True, nogil=True)
+def _advance(
+    Cs,
     h,
     L,
     Q,
-    cA,
-    cB,
-    mA,
-    mB,
-    r0A,
-    r0B,
-    f0A,
-    f0B,
+    c,
+    inv_m,
+    f0,
     sos,
-    nA,
-    nB,
-    active_B,
+    band,
+    EX,
     i_start,
+    k_from,
+    k_to,
+    n_steps,
+    grid,
+    lanes,
+    Z1,
+    Z2,
+    sums,
+    lo,
+    hi,
+    v_abs,
+    r_abs,
+    on,
     r_out,
     v_out,
     acc_out,
-    band,
-    exA,
-    exB,
 ):
-    """Integrate two designs side by side over their records with RK4 substeps.
+    """Steps ``k_from .. k_to`` of a group (:func:`run_group`): no slope scan inside.
 
-    The two designs' RK4 stages are interleaved so that the processor overlaps their
-    independent dependency chains (about 1.7 times the throughput of one design at a
-    time); each design performs exactly the floating-point operations it would perform
-    alone, so its result does not depend on its partner. ``active_B = False`` runs
-    design A alone.
-
-    Each design has its own base record, given as its interpolant (``CA``, ``CB``:
-    :func:`base_interpolant` of records of one length and sample interval ``h`` [s]; they
-    may be the same array), suspended mass ``m`` [kg], initial displacement ``r0`` [m]
-    (it starts at rest there) and constant force ``f0`` [N] added to the suspension
-    force: the equation of motion is ``m r'' = -m a_base - F(r, r') - f0`` (``f0 = 0``
-    and ``r0 = 0``: the seat levelled for its load, the model of the paper). A step spans
-    ``L`` samples (the last one what remains of the record) and feeds the weighting filter
-    ``Q`` times (``Q > 1`` needs ``L = 1``: substep counts are then multiples of ``Q``
-    and the filter is fed at every ``n/Q``-th substep end); ``sos`` is the weighting
-    filter for the rate ``Q / (L h)``.
-
-    Returns ``(sA, loA, hiA, stA, needA, sB, loB, hiB, stB, needB)``: per design the sum
-    of the squared weighted seat acceleration over the step ends from sample ``i_start``
-    on (:func:`filter_points` of them) and the extremes of ``r`` from there on, the status
-    (``STATUS_RESTART``: the visited range needs ``need`` substeps per step; checked
-    every :data:`CHECK_EVERY` steps). If ``r_out`` has the record's length (use with
-    ``L = 1``), design A's ``r``, ``v`` and seat acceleration are written at every sample.
-    ``exA``, ``exB`` receive the designs' streamed-objective states (:func:`_accumulate`,
-    :func:`_stroke_point`; ``band`` is the band-pass of the filter rate); with None,
-    nothing beyond SEAT and RS is computed (numba compiles that case apart, its
-    branches pruned).
+    ``lanes`` holds the lanes' ``(r, v, F)`` (updated); ``grid`` the integer plan
+    ``(last, half, mid_col, n_0..n_3)`` and the bookkeeping arrays as in
+    :func:`run_group`. Returns the last step done.
     """
-    if exA is not None:  # pruned at compile time when None
-        exA[:] = 0.0
-    if exB is not None:
-        exB[:] = 0.0
-    T = CA.shape[0]
-    last = T - 1
-    n_steps = (last + L - 1) // L
-    inv_mA = 1.0 / mA
-    inv_mB = 1.0 / mB
-    record = r_out.shape[0] == T
-    n_sec = sos.shape[0]
-    z1A, z2A, z1B, z2B = np.zeros(n_sec), np.zeros(n_sec), np.zeros(n_sec), np.zeros(n_sec)
-    rA, rB = r0A, r0B
-    vA = vB = 0.0
-    FA = total_eval(rA, 0.0, cA) + f0A
-    FB = total_eval(rB, 0.0, cB) + f0B
-    sA = sB = 0.0
-    loA = loB = np.inf
-    hiA = hiB = -np.inf
-    vmA = vmB = 0.0
-    rmA, rmB = abs(r0A), abs(r0B)
-    stA, needA = STATUS_OK, 0
-    stB, needB = STATUS_OK, 0
-    seenA = seenB = (0.0, 0.0)  # visited range at the last slope scan
-    vcA, vcB = 1.0 / cA[12], 1.0 / cB[12]  # V_coul of the friction laws
+    C0, C1, C2, C3 = Cs
+    last, half, mid_col = grid[0], grid[1], grid[2]
+    n = (grid[3], grid[4], grid[5], grid[6])
     H = L * h
-    # the middle of a step: a sample (L even) or the middle of the interval after sample
-    # i0 + L // 2 (L odd)
-    half = L // 2
-    mid_col = 0 if L % 2 == 0 else MIDPOINT
-    nA, nB = -(-nA // Q) * Q, -(-nB // Q) * Q  # whole substeps between filter points
-    dt_nA, dt_nB = H / nA, H / nB  # the substep of a full step without refinement
-    onA, onB = True, active_B
-    for k in range(n_steps + 1):
+    dt_n = (H / n[0], H / n[1], H / n[2], H / n[3])  # the substep without refinement
+    record = r_out.shape[0] == C0.shape[0]
+    r = (lanes[0, 0], lanes[1, 0], lanes[2, 0], lanes[3, 0])
+    v = (lanes[0, 1], lanes[1, 1], lanes[2, 1], lanes[3, 1])
+    F = (lanes[0, 2], lanes[1, 2], lanes[2, 2], lanes[3, 2])
+    g1 = (c[0][1], c[1][1], c[2][1], c[3][1])  # bumper thresholds
+    g2 = (c[0][2], c[1][2], c[2][2], c[3][2])
+    v_coul = (1.0 / c[0][12], 1.0 / c[1][12], 1.0 / c[2][12], 1.0 / c[3][12])
+    ks = np.zeros(GROUP, dtype=np.int64)  # the lanes' substeps in the current step
+    ps = np.ones(GROUP, dtype=np.int64)  # substeps between filter points (Q > 1)
+    dts = np.zeros(GROUP)
+    k_done = k_from
+    for k in range(k_from, k_to + 1):
+        k_done = k
         i0 = k * L
         on_grid = i0 <= last
         counted = i0 >= i_start
-        if onA:
-            if on_grid:
-                sA = _accumulate(-FA * inv_mA, z1A, z2A, sos, sA, counted, exA, band)
+        if on_grid:
+            acc = _accel4((0.0, 0.0, 0.0, 0.0), F, inv_m)  # the seat acceleration -F/m
+            x = weigh4(acc, Z1, Z2, sos)
             if counted:
-                loA = min(loA, rA)
-                hiA = max(hiA, rA)
-                _stroke_point(exA, rA, cA[1])
-            if record:
-                r_out[k] = rA
-                v_out[k] = vA
-                acc_out[k] = -FA * inv_mA
-        if onB:
-            if on_grid:
-                sB = _accumulate(-FB * inv_mB, z1B, z2B, sos, sB, counted, exB, band)
-            if counted:
-                loB = min(loB, rB)
-                hiB = max(hiB, rB)
-                _stroke_point(exB, rB, cB[1])
-        if k == n_steps or not (onA or onB):
+                for q in range(GROUP):
+                    sums[q] += x[q] * x[q]
+            if EX is not None:
+                for q in range(GROUP):
+                    stream_extra(x[q], acc[q], counted, EX[q], band)
+        if counted:
+            for q in range(GROUP):
+                lo[q] = min(lo[q], r[q])
+                hi[q] = max(hi[q], r[q])
+                if EX is not None:
+                    _stroke_point(EX[q], r[q], g1[q])
+        if record and on[0]:
+            r_out[k] = r[0]
+            v_out[k] = v[0]
+            acc_out[k] = -F[0] * inv_m[0]
+        if k == n_steps or not (on[0] or on[1] or on[2] or on[3]):
             break
         span = min(L, last - i0)
         Hk = span * h
         # step [t_i0, t_i0 + Hk], base acceleration from the interpolant
-        a0A = CA[i0, 0]
-        a0B = CB[i0, 0]
-        kA = _interval_substeps(a0A, Hk, FA, rA, vA, inv_mA, cA, vcA, nA) if onA else 0
-        kB = _interval_substeps(a0B, Hk, FB, rB, vB, inv_mB, cB, vcB, nB) if onB else 0
-        pA = pB = 1  # substeps between filter points inside the step (Q > 1)
-        if Q > 1:
-            kA, kB = -(-kA // Q) * Q, -(-kB // Q) * Q
-            pA, pB = max(kA // Q, 1), max(kB // Q, 1)
-        dtA = dt_nA if (kA == nA and span == L) else Hk / max(kA, 1)
-        dtB = dt_nB if (kB == nB and span == L) else Hk / max(kB, 1)
-        for j in range(max(kA, kB)):
-            doA = j < kA
-            doB = j < kB
-            if doA:
-                if kA == 1 and span == L:  # one substep a step: tabulated values
-                    amA, a1A = CA[i0 + half, mid_col], CA[i0 + L, 0]
-                else:
-                    duA = span / kA
-                    amA = base_at(CA, i0, (j + 0.5) * duA, span)
-                    a1A = base_at(CA, i0, (j + 1.0) * duA, span)
-                k1rA, k1vA = vA, -a0A - FA * inv_mA
-            if doB:
-                if kB == 1 and span == L:
-                    amB, a1B = CB[i0 + half, mid_col], CB[i0 + L, 0]
-                else:
-                    duB = span / kB
-                    amB = base_at(CB, i0, (j + 0.5) * duB, span)
-                    a1B = base_at(CB, i0, (j + 1.0) * duB, span)
-                k1rB, k1vB = vB, -a0B - FB * inv_mB
-            if doA:
-                k2rA, k2vA = _stage(rA, vA, k1rA, k1vA, 0.5 * dtA, amA, cA, inv_mA, f0A)
-            if doB:
-                k2rB, k2vB = _stage(rB, vB, k1rB, k1vB, 0.5 * dtB, amB, cB, inv_mB, f0B)
-            if doA:
-                k3rA, k3vA = _stage(rA, vA, k2rA, k2vA, 0.5 * dtA, amA, cA, inv_mA, f0A)
-            if doB:
-                k3rB, k3vB = _stage(rB, vB, k2rB, k2vB, 0.5 * dtB, amB, cB, inv_mB, f0B)
-            if doA:
-                k4rA, k4vA = _stage(rA, vA, k3rA, k3vA, dtA, a1A, cA, inv_mA, f0A)
-            if doB:
-                k4rB, k4vB = _stage(rB, vB, k3rB, k3vB, dtB, a1B, cB, inv_mB, f0B)
-            if doA:
-                r_newA = rk4_combine(rA, dtA, k1rA, k2rA, k3rA, k4rA)
-                v_newA = rk4_combine(vA, dtA, k1vA, k2vA, k3vA, k4vA)
-                if counted and (vA > 0.0) != (v_newA > 0.0):
-                    x = turning_point(rA, vA, r_newA, v_newA, dtA)
-                    loA = min(loA, x)
-                    hiA = max(hiA, x)
-                rA, vA, a0A = r_newA, v_newA, a1A
-                FA = total_eval(rA, vA, cA) + f0A
-                if Q > 1 and (j + 1) % pA == 0 and j + 1 < kA:
-                    sA = _accumulate(-FA * inv_mA, z1A, z2A, sos, sA, counted, exA, band)
-            if doB:
-                r_newB = rk4_combine(rB, dtB, k1rB, k2rB, k3rB, k4rB)
-                v_newB = rk4_combine(vB, dtB, k1vB, k2vB, k3vB, k4vB)
-                if counted and (vB > 0.0) != (v_newB > 0.0):
-                    x = turning_point(rB, vB, r_newB, v_newB, dtB)
-                    loB = min(loB, x)
-                    hiB = max(hiB, x)
-                rB, vB, a0B = r_newB, v_newB, a1B
-                FB = total_eval(rB, vB, cB) + f0B
-                if Q > 1 and (j + 1) % pB == 0 and j + 1 < kB:
-                    sB = _accumulate(-FB * inv_mB, z1B, z2B, sos, sB, counted, exB, band)
-        if onA:
-            vmA = max(vmA, abs(vA))
-            rmA = max(rmA, abs(rA))
-            stA, needA, seenA = _check(k, n_steps, H, rA, vA, FA, vmA, rmA, seenA, cA, mA, nA)
-            onA = stA == STATUS_OK
-        if onB:
-            vmB = max(vmB, abs(vB))
-            rmB = max(rmB, abs(rB))
-            stB, needB, seenB = _check(k, n_steps, H, rB, vB, FB, vmB, rmB, seenB, cB, mB, nB)
-            onB = stB == STATUS_OK
-    return sA, loA, hiA, stA, needA, sB, loB, hiB, stB, needB
+        a0 = (C0[i0, 0], C1[i0, 0], C2[i0, 0], C3[i0, 0])
+        for q in range(GROUP):
+            kq = 0
+            if on[q]:
+                kq = _interval_substeps(
+                    a0[q], Hk, F[q], r[q], v[q], inv_m[q], g1[q], g2[q], v_coul[q], n[q]
+                )
+            if Q > 1:
+                kq = -(-kq // Q) * Q
+                ps[q] = max(kq // Q, 1)
+            ks[q] = kq
+            dts[q] = dt_n[q] if (kq == n[q] and span == L) else Hk / max(kq, 1)
+        k0, k1, k2, k3 = ks[0], ks[1], ks[2], ks[3]
+        dt = (dts[0], dts[1], dts[2], dts[3])
+        hdt = (0.5 * dts[0], 0.5 * dts[1], 0.5 * dts[2], 0.5 * dts[3])
+        for j in range(max(max(k0, k1), max(k2, k3))):
+            if k0 == 1 and span == L:  # one substep a step: tabulated values
+                b0, e0 = C0[i0 + half, mid_col], C0[i0 + L, 0]
+            else:
+                b0, e0 = _refined_base(C0, i0, j, k0, span)
+            if k1 == 1 and span == L:
+                b1, e1 = C1[i0 + half, mid_col], C1[i0 + L, 0]
+            else:
+                b1, e1 = _refined_base(C1, i0, j, k1, span)
+            if k2 == 1 and span == L:
+                b2, e2 = C2[i0 + half, mid_col], C2[i0 + L, 0]
+            else:
+                b2, e2 = _refined_base(C2, i0, j, k2, span)
+            if k3 == 1 and span == L:
+                b3, e3 = C3[i0 + half, mid_col], C3[i0 + L, 0]
+            else:
+                b3, e3 = _refined_base(C3, i0, j, k3, span)
+            am = (b0, b1, b2, b3)
+            a1 = (e0, e1, e2, e3)
+            k1v = _accel4(a0, F, inv_m)
+            k2r, k2v = _stage4(r, v, v, k1v, hdt, am, c, inv_m, f0)
+            k3r, k3v = _stage4(r, v, k2r, k2v, hdt, am, c, inv_m, f0)
+            k4r, k4v = _stage4(r, v, k3r, k3v, dt, a1, c, inv_m, f0)
+            r_new = _combine4(r, dt, v, k2r, k3r, k4r)
+            v_new = _combine4(v, dt, k1v, k2v, k3v, k4v)
+            F_new = _forces4(r_new, v_new, c, f0)
+            turned = (
+                ((v[0] > 0.0) != (v_new[0] > 0.0))
+                or ((v[1] > 0.0) != (v_new[1] > 0.0))
+                or ((v[2] > 0.0) != (v_new[2] > 0.0))
+                or ((v[3] > 0.0) != (v_new[3] > 0.0))
+            )
+            if (turned and counted) or Q > 1:  # turning points, filter points inside a step
+                for q in range(GROUP):
+                    if j >= ks[q]:
+                        continue
+                    if counted and (v[q] > 0.0) != (v_new[q] > 0.0):
+                        x = turning_point(r[q], v[q], r_new[q], v_new[q], dts[q])
+                        lo[q] = min(lo[q], x)
+                        hi[q] = max(hi[q], x)
+                    if Q > 1 and (j + 1) % ps[q] == 0 and j + 1 < ks[q]:
+                        _feed_row(-F_new[q] * inv_m[q], Z1, Z2, q, sos, sums, counted, EX, band)
+            do = (j < k0, j < k1, j < k2, j < k3)
+            r = _pick4(do, r_new, r)
+            v = _pick4(do, v_new, v)
+            F = _pick4(do, F_new, F)
+            a0 = _pick4(do, a1, a0)
+        for q in range(GROUP):  # the visited range
+            v_abs[q] = max(v_abs[q], abs(v[q]))
+            r_abs[q] = max(r_abs[q], abs(r[q]))
+    for q in range(GROUP):
+        lanes[q, 0], lanes[q, 1], lanes[q, 2] = r[q], v[q], F[q]
+    return k_done
+
+
+@njit(cache=True, nogil=True)
+def run_group(
+    Cs, h, L, Q, c, m, r0, f0, sos, n_in, active, i_start, r_out, v_out, acc_out, band, EX
+):
+    """Integrate four designs side by side over their records with RK4 substeps.
+
+    The four designs (the *lanes*) advance together, stage by stage, so that the
+    processor overlaps four independent dependency chains, and the eight exponentials of
+    a stage are evaluated as two 4-lane vectors (:func:`_forces4`). A lane takes its own
+    substeps (a lane that needs fewer in a step skips the rest: its state is kept), so
+    each design performs exactly the floating-point operations it would perform alone and
+    its result does not depend on the other lanes. Lanes with ``active`` False are not
+    integrated (their inputs may be copies of an active lane's).
+
+    Each lane has its own base record, given as its interpolant (``Cs``: four
+    :func:`base_interpolant` arrays of records of one length and sample interval ``h``
+    [s]; they may be the same array), coefficients ``c`` (of
+    :func:`seatmoo.forces.design_coefficients`), suspended mass ``m`` [kg], initial
+    displacement ``r0`` [m] (it starts at rest there) and constant force ``f0`` [N] added to
+    the suspension force: the equation of motion is ``m r'' = -m a_base - F(r, r') - f0``
+    (``f0 = 0`` and ``r0 = 0``: the seat levelled for its load, the model of the paper);
+    these are 4-tuples. A step spans ``L`` samples (the last one what remains of the
+    record) and feeds the weighting filter ``Q`` times (``Q > 1`` needs ``L = 1``:
+    substep counts are then multiples of ``Q`` and the filter is fed at every ``n/Q``-th
+    substep end); ``sos`` is the weighting filter for the rate ``Q / (L h)``; ``n_in`` are
+    the lanes' substeps per step.
+
+    Returns ``(sums, lo, hi, status, need)``, arrays of four: per lane the sum of the
+    squared weighted seat acceleration over the step ends from sample ``i_start`` on
+    (:func:`filter_points` of them) and the extremes of ``r`` from there on, the status
+    (``STATUS_RESTART``: the visited range needs ``need`` substeps per step; checked every
+    :data:`CHECK_EVERY` steps). If ``r_out`` has the record's length (use with ``L = 1``),
+    lane 0's ``r``, ``v`` and seat acceleration are written at every sample. ``EX`` is
+    (4, :func:`extra_state`): the lanes' streamed-objective states (:func:`stream_extra`,
+    :func:`_stroke_point`; ``band`` is the band-pass of the filter rate), or None: then
+    nothing beyond SEAT and RS is computed (numba compiles that case apart, its branches
+    pruned).
+    """
+    T = Cs[0].shape[0]
+    last = T - 1
+    n_steps = (last + L - 1) // L
+    inv_m = (1.0 / m[0], 1.0 / m[1], 1.0 / m[2], 1.0 / m[3])
+    n_sec = sos.shape[0]
+    Z1 = np.zeros((n_sec, GROUP))  # weighting filter states, lane by lane
+    Z2 = np.zeros((n_sec, GROUP))
+    sums = np.zeros(GROUP)
+    lo = np.full(GROUP, np.inf)
+    hi = np.full(GROUP, -np.inf)
+    v_abs = np.zeros(GROUP)
+    r_abs = np.array([abs(r0[0]), abs(r0[1]), abs(r0[2]), abs(r0[3])])
+    seen = np.zeros((GROUP, 2))  # visited range (v, r) at the last slope scan
+    status = np.full(GROUP, STATUS_OK)
+    need = np.zeros(GROUP, dtype=np.int64)
+    on = np.array([active[0], active[1], active[2], active[3]])
+    n = np.array([-(-n_in[q] // Q) * Q for q in range(GROUP)])  # whole substeps a point
+    # the middle of a step: a sample (L even) or the middle of the interval after sample
+    # i0 + L // 2 (L odd)
+    grid = np.array([last, L // 2, 0 if L % 2 == 0 else MIDPOINT, n[0], n[1], n[2], n[3]])
+    if EX is not None:  # pruned at compile time when None
+        EX[:] = 0.0
+    F = _forces4(r0, (0.0, 0.0, 0.0, 0.0), c, f0)
+    lanes = np.zeros((GROUP, 3))
+    for q in range(GROUP):
+        lanes[q, 0], lanes[q, 2] = r0[q], F[q]
+    H = L * h
+    k_from = 0
+    while k_from <= n_steps:
+        # to the next step after which the visited range is checked (every CHECK_EVERY
+        # steps and after the last one), then the final point alone
+        k_to = min(k_from - k_from % CHECK_EVERY + CHECK_EVERY - 1, n_steps - 1)
+        if k_from == n_steps:
+            k_to = n_steps
+        k = _advance(
+            Cs, h, L, Q, c, inv_m, f0, sos, band, EX, i_start, k_from, k_to, n_steps, grid,
+            lanes, Z1, Z2, sums, lo, hi, v_abs, r_abs, on, r_out, v_out, acc_out,
+        )  # fmt: skip
+        if k_to == n_steps or k < k_to:  # the end, or every lane stopped
+            break
+        # a run that left the bounds or turned non-finite stays so until here: its range
+        # is a running maximum and NaN persists
+        for q in range(GROUP):
+            if not on[q]:
+                continue
+            r, v, F_q = lanes[q, 0], lanes[q, 1], lanes[q, 2]
+            if r_abs[q] > R_LIMIT or v_abs[q] > V_LIMIT:
+                status[q] = STATUS_OUT_OF_BOUNDS
+            elif not (math.isfinite(r) and math.isfinite(v) and math.isfinite(F_q)):
+                status[q] = STATUS_NONFINITE
+            elif v_abs[q] > seen[q, 0] or r_abs[q] > seen[q, 1]:
+                seen[q, 0], seen[q, 1] = v_abs[q], r_abs[q]
+                need[q] = required_substeps(H, v_abs[q], r_abs[q], c[q], m[q])
+                if need[q] > n[q]:
+                    status[q] = STATUS_RESTART
+            on[q] = status[q] == STATUS_OK
+        k_from = k_to + 1
+    return sums, lo, hi, status, need
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -694,11 +856,11 @@ def run_batch(C, rec, h, L, Q, X, P, r0, f0, sos, i_start, r_out, v_out, acc_out
     (S, T, 6): the :func:`base_interpolant` of records of one sample interval ``h`` [s]
     and one length), starting at rest at ``r0[i]`` [m] with the constant force ``f0[i]``
     [N], integrated in steps of ``L`` samples feeding the weighting ``sos`` ``Q`` times a
-    step (see :func:`run_pair`; :func:`step_plan` gives ``L`` and ``Q``).
+    step (see :func:`run_group`; :func:`step_plan` gives ``L`` and ``Q``).
 
-    Rows run in pairs (:func:`run_pair`) in the order of their substep counts (a pair of
-    equal counts wastes no stages), from the substeps their laws' slopes at the initial
-    state demand; a row whose visited range needs more substeps, or that blew up with
+    Rows run in groups of four (:func:`run_group`) in the order of their substep counts
+    (lanes of equal counts waste no stages), from the substeps their laws' slopes at the
+    initial state demand; a row whose visited range needs more substeps, or that blew up with
     fewer, is queued again, from its initial state, with more. Returns
     ``(sum_sq, r_min, r_max, status, n_sub)`` per row. If ``r_out``, ``v_out``,
     ``acc_out`` have the record's length (use with ``N = 1`` and ``L = Q = 1``), they
@@ -723,69 +885,40 @@ def run_batch(C, rec, h, L, Q, X, P, r0, f0, sos, i_start, r_out, v_out, acc_out
         r_init = max(_AT_REST, abs(r0[i]))
         n_sub[i] = min(required_substeps(H, _AT_REST, r_init, coefs[i], mass[i]), N_SUB_MAX)
     queue = np.argsort(n_sub, kind="mergesort")
+    lanes = np.zeros((GROUP, 0 if extra is None else extra.shape[1]))  # a group's states
     while queue.shape[0] > 0:
         again = np.zeros(N, dtype=np.bool_)
-        for g in range(0, queue.shape[0], 2):
-            i = queue[g]
-            pair = g + 1 < queue.shape[0]
-            j = queue[g + 1] if pair else i
+        for g in range(0, queue.shape[0], GROUP):
+            size = min(GROUP, queue.shape[0] - g)
+            # idle lanes repeat the group's first row; they are not integrated
+            i0 = queue[g]
+            i1 = queue[g + 1] if size > 1 else i0
+            i2 = queue[g + 2] if size > 2 else i0
+            i3 = queue[g + 3] if size > 3 else i0
+            Cs = (C[rec[i0]], C[rec[i1]], C[rec[i2]], C[rec[i3]])
+            cs = (coefs[i0], coefs[i1], coefs[i2], coefs[i3])
+            ms = (mass[i0], mass[i1], mass[i2], mass[i3])
+            r0s = (r0[i0], r0[i1], r0[i2], r0[i3])
+            f0s = (f0[i0], f0[i1], f0[i2], f0[i3])
+            ns = (n_sub[i0], n_sub[i1], n_sub[i2], n_sub[i3])
+            act = (True, size > 1, size > 2, size > 3)
             if extra is None:  # pruned at compile time: SEAT and RS only
-                sA, loA, hiA, stA, needA, sB, loB, hiB, stB, needB = run_pair(
-                    C[rec[i]],
-                    C[rec[j]],
-                    h,
-                    L,
-                    Q,
-                    coefs[i],
-                    coefs[j],
-                    mass[i],
-                    mass[j],
-                    r0[i],
-                    r0[j],
-                    f0[i],
-                    f0[j],
-                    sos,
-                    n_sub[i],
-                    n_sub[j],
-                    pair,
-                    i_start,
-                    r_out,
-                    v_out,
-                    acc_out,
-                    band,
-                    None,
-                    None,
-                )
+                sums, lo, hi, st, need = run_group(
+                    Cs, h, L, Q, cs, ms, r0s, f0s, sos, ns, act, i_start, r_out, v_out,
+                    acc_out, band, None,
+                )  # fmt: skip
             else:
-                sA, loA, hiA, stA, needA, sB, loB, hiB, stB, needB = run_pair(
-                    C[rec[i]],
-                    C[rec[j]],
-                    h,
-                    L,
-                    Q,
-                    coefs[i],
-                    coefs[j],
-                    mass[i],
-                    mass[j],
-                    r0[i],
-                    r0[j],
-                    f0[i],
-                    f0[j],
-                    sos,
-                    n_sub[i],
-                    n_sub[j],
-                    pair,
-                    i_start,
-                    r_out,
-                    v_out,
-                    acc_out,
-                    band,
-                    extra[i],
-                    extra[j],
-                )
-            _settle(i, sA, loA, hiA, stA, needA, sum_sq, r_min, r_max, status, n_sub, again)
-            if pair:
-                _settle(j, sB, loB, hiB, stB, needB, sum_sq, r_min, r_max, status, n_sub, again)
+                sums, lo, hi, st, need = run_group(
+                    Cs, h, L, Q, cs, ms, r0s, f0s, sos, ns, act, i_start, r_out, v_out,
+                    acc_out, band, lanes,
+                )  # fmt: skip
+                for q in range(size):  # the lanes' streamed states back to their rows
+                    extra[queue[g + q]] = lanes[q]
+            for q in range(size):
+                _settle(
+                    queue[g + q], sums[q], lo[q], hi[q], st[q], need[q], sum_sq, r_min, r_max,
+                    status, n_sub, again,
+                )  # fmt: skip
         queue = np.nonzero(again)[0]
         queue = queue[np.argsort(n_sub[queue], kind="mergesort")]
     return sum_sq, r_min, r_max, status, n_sub

@@ -37,6 +37,7 @@ import math
 import numpy as np
 from numba import njit, vectorize
 
+from seatmoo._exp import exp
 from seatmoo.design import VARIABLES
 from seatmoo.parameters import PARAMETER_INDEX, SeatParameters
 
@@ -167,24 +168,35 @@ def friction_coefficients(F_c, F_brk_ratio, v_brk):
 
 
 @njit(cache=True, nogil=True)
-def _tanh(y):
-    """``tanh(y)`` as ``(1 - e) / (1 + e)``, ``e = exp(-2|y|)``, with the sign of ``y``.
+def friction_exponents(v, inv_v_st, inv_v_coul):
+    """The arguments of the friction law's two exponentials: ``(-(v/V_st)^2, -2|v/V_coul|)``.
 
-    Agrees with ``math.tanh`` to an absolute 2.3e-16 (relative 3e-16 for ``|y| >= 0.5``;
-    near zero the absolute error stays below 1e-16, i.e. below 1e-14 N of friction force)
-    and costs a third of it in the integrator's inner loop; odd and of the sign of ``y``
-    by construction.
+    The law is evaluated in two parts, so that an integrator may evaluate the
+    exponentials of several states at once (:func:`seatmoo._exp.exp4`):
+    ``friction_eval(v) = friction_from_exponentials(v, exp(z_st), exp(z_coul), ...)``.
     """
-    e = math.exp(-2.0 * abs(y))
-    t = (1.0 - e) / (1.0 + e)
-    return t if y >= 0.0 else -t
+    x = v * inv_v_st
+    return -x * x, -2.0 * abs(v * inv_v_coul)
+
+
+@njit(cache=True, nogil=True)
+def friction_from_exponentials(v, e_st, e_coul, stribeck, inv_v_st, F_c):
+    """Friction force [N] from the exponentials of :func:`friction_exponents`.
+
+    ``stribeck e_st v/V_st + F_c tanh(v/V_coul)`` with ``e_st = exp(-(v/V_st)^2)`` and the
+    ``tanh`` as ``(1 - e)/(1 + e)``, ``e = e_coul = exp(-2|v/V_coul|)``, given the sign of
+    ``v``: odd by construction, within 2.3e-16 of ``math.tanh`` absolute (near zero
+    below 1e-16, i.e. below 1e-14 N of friction force), a third of its cost.
+    """
+    t = (1.0 - e_coul) / (1.0 + e_coul)
+    return stribeck * e_st * (v * inv_v_st) + F_c * (t if v >= 0.0 else -t)
 
 
 @njit(cache=True, nogil=True)
 def friction_eval(v, stribeck, inv_v_st, F_c, inv_v_coul):
     """Friction force [N]: ``stribeck exp(-(v/V_st)^2) v/V_st + F_c tanh(v/V_coul)``."""
-    x = v * inv_v_st
-    return stribeck * math.exp(-x * x) * x + F_c * _tanh(v * inv_v_coul)
+    z_st, z_coul = friction_exponents(v, inv_v_st, inv_v_coul)
+    return friction_from_exponentials(v, exp(z_st), exp(z_coul), stribeck, inv_v_st, F_c)
 
 
 @njit(cache=True, nogil=True)
@@ -219,6 +231,21 @@ def velocity_force_eval(v, c):
 def total_eval(r, v, c):
     """Total force ``F_s + F_b + F_d + F_f`` [N] (right-hand side of Eq. 2.1)."""
     return position_force_eval(r, c) + velocity_force_eval(v, c)
+
+
+@njit(cache=True, nogil=True)
+def total_exponents(v, c):
+    """The exponentials' arguments of :func:`total_eval` at velocity ``v`` [m/s]."""
+    return friction_exponents(v, c[10], c[12])
+
+
+@njit(cache=True, nogil=True)
+def total_from_exponentials(r, v, c, e_st, e_coul):
+    """:func:`total_eval` [N] from the exponentials of :func:`total_exponents`, bit for bit."""
+    velocity = damper_eval(v, c[5], c[6], c[7], c[8]) + friction_from_exponentials(
+        v, e_st, e_coul, c[9], c[10], c[11]
+    )
+    return position_force_eval(r, c) + velocity
 
 
 # ----------------------------------------------------------------- ufuncs over the laws

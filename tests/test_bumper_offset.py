@@ -17,7 +17,9 @@ TEXT = SeatParameters(bumper_offset="text")
 # (the ninth epsilon-constraint design of the README table, the thickest-wire corner, and
 # two interior designs). First computed before the option existed (commit ba39735), then
 # again when the kernel moved to the record's interpolant and the stroke extremes between
-# samples (SEAT +0.1 to +0.3 %, RS +0.05 to +0.45 %); the option itself changes no bit.
+# samples (SEAT +0.1 to +0.3 %, RS +0.05 to +0.45 %), and again when the kernel took
+# its own exponential and a friction-zone substep of V_coul (SEAT and RS moved by at most
+# 3.5e-5); the option itself changes no bit.
 DESIGNS = np.array(
     [
         [0.5e-3 + 5 * 2.5e-3 / 14, -15e-3 + 12 * 20e-3 / 14, 0.5e-3 + 12 * 4.5e-3 / 14, 12.0],
@@ -26,12 +28,12 @@ DESIGNS = np.array(
         [0.8e-3, 4e-3, 3e-3, 30.0],
     ]
 )
-BEFORE_SEAT = [0.47172052573448864, 0.9967194232587501, 0.7579536381731952, 0.8845219332874349]
+BEFORE_SEAT = [0.471719521989954, 0.9967194232587484, 0.7579480737888373, 0.8845127673135015]
 BEFORE_RS = [
-    0.036510991491391157,
+    0.03651106528723186,
     0.0013351673188853348,
-    0.015098561007800231,
-    0.015429404256509098,
+    0.015098698539301188,
+    0.015429941488162053,
 ]
 
 

@@ -35,14 +35,15 @@ REGRESSION_X = np.array(
 # (SEAT [-], RS [m]) computed once with the fast kernel (base record by its quintic
 # interpolant, stroke extremes between samples); they agree with method='reference' to
 # 5e-4 (the kernel's accuracy, tested elsewhere). The straight-line kernel before it gave
-# values 0.2-0.6 % lower, the error of its interpolation.
+# values 0.2-0.6 % lower, the error of its interpolation. Recomputed when the kernel took
+# its own exponential and a friction-zone substep of V_coul (changes up to 2.6e-5).
 REGRESSION_F = np.array(
     [
-        [0.9801457542352313, 0.005847770199359963],
-        [0.9890094183254176, 0.001576652388525265],
-        [0.9092763446099295, 0.00578417678109051],
-        [0.7662557130870905, 0.012505419321836264],
-        [0.9661907431772516, 0.002675366913341767],
+        [0.980145754235232, 0.005847770199359963],
+        [0.9890094183254162, 0.001576652388525265],
+        [0.9092657523242297, 0.005784305776066423],
+        [0.7662491808872964, 0.012505744710535803],
+        [0.966191080742007, 0.0026754093167695478],
     ]
 )
 
@@ -63,8 +64,9 @@ def test_stored_regression_values(regression_record):
     F, G = problem.evaluate(REGRESSION_X, return_values_of=["F", "G"])
     # The fixed-step kernel is deterministic per design (no reductions across threads),
     # so only a change of the model or the integrator moves these values; 1e-9 leaves
-    # room for libm differences between platforms, orders of magnitude below any
-    # modelling change.
+    # room for platform differences (the exponential is the package's own, but numba may
+    # compile other operations differently), orders of magnitude below any modelling
+    # change.
     np.testing.assert_allclose(F, REGRESSION_F, rtol=1e-9)
     assert G.shape == (5, 0)  # the default problem has no constraint
     assert problem.last_table is not None and len(problem.last_table) == 5
