@@ -1,12 +1,13 @@
-"""The exponential of the force laws, as scalar code and as four lanes of one vector.
+"""The exponential of the friction law, four lanes of one vector at a time.
 
 The friction law (:func:`seatmoo.forces.friction_eval`) needs two exponentials per
 evaluation, and they are most of the integrator's arithmetic. :func:`exp4` evaluates four
 of them as one 4-lane vector (one AVX2 register on current x86 processors, two SSE2
 registers on older ones): the batch integrator runs four designs side by side and
 evaluates their eight exponentials of a stage in two such calls. :func:`exp` is the same
-algorithm on one number, operation for operation, so that both give the same bits; the
-force laws use it wherever they are evaluated (kernel, reference solver, plots).
+algorithm on one number, operation for operation (the same bits; for tests and for
+one-lane use). The scalar force laws keep ``math.exp`` (the C library's, faster one lane
+at a time); the two agree to 2 units in the last place.
 
 Algorithm (classical range reduction, written here from the textbook method):
 ``exp(z) = 2^k exp(r)`` with ``k = round(z / ln 2)`` and ``r = z - k ln 2`` (``ln 2`` split

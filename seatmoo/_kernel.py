@@ -19,8 +19,8 @@ design-by-time array exists.
 Designs run in groups of four (:data:`GROUP`, :func:`run_group`): the four *lanes*
 advance stage by stage, so that the processor overlaps four independent dependency
 chains, and the eight exponentials of the friction laws at a stage are evaluated as two
-4-lane vectors (:func:`seatmoo._exp.exp4`; each lane bit for bit the scalar
-:func:`seatmoo._exp.exp` of the force laws). The substep count is chosen per
+4-lane vectors (:func:`seatmoo._exp.exp4`, within 2 units in the last place of
+``math.exp``). The substep count is chosen per
 design from the trajectory itself: every :data:`CHECK_EVERY` steps, the largest slopes
 ``|dF/dv|`` and ``|dF/dr|`` of the force laws over the velocity and displacement range
 visited so far bound the local eigenvalues, ``|lambda| <= c/m + sqrt(k/m)``; if
@@ -514,8 +514,9 @@ def _forces4(r, v, c, f0):
     """Suspension force plus constant force [N] of the four lanes at ``(r, v)``.
 
     The lanes' eight exponentials are evaluated as two 4-lane vectors
-    (:func:`seatmoo._exp.exp4`); each lane's force equals ``total_eval(r, v, c) + f0``
-    bit for bit (:func:`seatmoo.forces.total_from_exponentials`).
+    (:func:`seatmoo._exp.exp4`); each lane's force is ``total_eval(r, v, c) + f0``
+    (:func:`seatmoo.forces.total_from_exponentials`) up to the exponentials' 2 units in
+    the last place.
     """
     s0, t0 = total_exponents(v[0], c[0])
     s1, t1 = total_exponents(v[1], c[1])

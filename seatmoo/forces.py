@@ -37,7 +37,6 @@ import math
 import numpy as np
 from numba import njit, vectorize
 
-from seatmoo._exp import exp
 from seatmoo.design import VARIABLES
 from seatmoo.parameters import PARAMETER_INDEX, SeatParameters
 
@@ -172,7 +171,8 @@ def friction_exponents(v, inv_v_st, inv_v_coul):
     """The arguments of the friction law's two exponentials: ``(-(v/V_st)^2, -2|v/V_coul|)``.
 
     The law is evaluated in two parts, so that an integrator may evaluate the
-    exponentials of several states at once (:func:`seatmoo._exp.exp4`):
+    exponentials of several states at once (:func:`seatmoo._exp.exp4`, within 2 units in
+    the last place of ``math.exp``):
     ``friction_eval(v) = friction_from_exponentials(v, exp(z_st), exp(z_coul), ...)``.
     """
     x = v * inv_v_st
@@ -196,7 +196,7 @@ def friction_from_exponentials(v, e_st, e_coul, stribeck, inv_v_st, F_c):
 def friction_eval(v, stribeck, inv_v_st, F_c, inv_v_coul):
     """Friction force [N]: ``stribeck exp(-(v/V_st)^2) v/V_st + F_c tanh(v/V_coul)``."""
     z_st, z_coul = friction_exponents(v, inv_v_st, inv_v_coul)
-    return friction_from_exponentials(v, exp(z_st), exp(z_coul), stribeck, inv_v_st, F_c)
+    return friction_from_exponentials(v, math.exp(z_st), math.exp(z_coul), stribeck, inv_v_st, F_c)
 
 
 @njit(cache=True, nogil=True)
@@ -241,7 +241,10 @@ def total_exponents(v, c):
 
 @njit(cache=True, nogil=True)
 def total_from_exponentials(r, v, c, e_st, e_coul):
-    """:func:`total_eval` [N] from the exponentials of :func:`total_exponents`, bit for bit."""
+    """:func:`total_eval` [N] from the exponentials of :func:`total_exponents`.
+
+    With ``math.exp`` of the arguments this is :func:`total_eval` bit for bit.
+    """
     velocity = damper_eval(v, c[5], c[6], c[7], c[8]) + friction_from_exponentials(
         v, e_st, e_coul, c[9], c[10], c[11]
     )

@@ -1,4 +1,4 @@
-"""The exponential of the force laws (seatmoo._exp) against numpy's, and its vector form."""
+"""The kernel's exponential (seatmoo._exp) against numpy's, and its vector form."""
 
 import math
 
@@ -44,8 +44,8 @@ def test_exp_within_two_ulp_of_numpy(low, high):
 
 
 def test_vector_lanes_equal_the_scalar_bit_for_bit():
-    # The kernel evaluates the force laws with exp4 and the reference solver and the plots
-    # with exp: the same operations in the same order, so the same bits.
+    # exp is exp4's one-lane twin: the same operations in the same order, so the same bits
+    # (what the ulp test above measures on exp holds for every lane of exp4).
     rng = np.random.default_rng(3)
     z = np.concatenate([rng.uniform(-745.0, 710.0, 40_000), rng.normal(0.0, 1.0, 40_000)])
     assert np.array_equal(_vector(z).view(np.int64), _scalar(z).view(np.int64))
