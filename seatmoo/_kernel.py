@@ -584,6 +584,14 @@ def _refined_base(C, i0, j, k, span):
     return base_at(C, i0, (j + 0.5) * du, span), base_at(C, i0, (j + 1.0) * du, span)
 
 
+@njit(cache=True, nogil=True, inline="always")
+def _lane_base(C, i0, j, k, span, L, half, mid_col):
+    """A lane's base acceleration at the middle and the end of its substep ``j`` of ``k``."""
+    if k == 1 and span == L:  # one substep a step: tabulated values
+        return C[i0 + half, mid_col], C[i0 + L, 0]
+    return _refined_base(C, i0, j, k, span)
+
+
 @njit(cache=True, nogil=True)
 def _advance(
     Cs,
@@ -681,22 +689,10 @@ def _advance(
         dt = (dts[0], dts[1], dts[2], dts[3])
         hdt = (0.5 * dts[0], 0.5 * dts[1], 0.5 * dts[2], 0.5 * dts[3])
         for j in range(max(max(k0, k1), max(k2, k3))):
-            if k0 == 1 and span == L:  # one substep a step: tabulated values
-                b0, e0 = C0[i0 + half, mid_col], C0[i0 + L, 0]
-            else:
-                b0, e0 = _refined_base(C0, i0, j, k0, span)
-            if k1 == 1 and span == L:
-                b1, e1 = C1[i0 + half, mid_col], C1[i0 + L, 0]
-            else:
-                b1, e1 = _refined_base(C1, i0, j, k1, span)
-            if k2 == 1 and span == L:
-                b2, e2 = C2[i0 + half, mid_col], C2[i0 + L, 0]
-            else:
-                b2, e2 = _refined_base(C2, i0, j, k2, span)
-            if k3 == 1 and span == L:
-                b3, e3 = C3[i0 + half, mid_col], C3[i0 + L, 0]
-            else:
-                b3, e3 = _refined_base(C3, i0, j, k3, span)
+            b0, e0 = _lane_base(C0, i0, j, k0, span, L, half, mid_col)
+            b1, e1 = _lane_base(C1, i0, j, k1, span, L, half, mid_col)
+            b2, e2 = _lane_base(C2, i0, j, k2, span, L, half, mid_col)
+            b3, e3 = _lane_base(C3, i0, j, k3, span, L, half, mid_col)
             am = (b0, b1, b2, b3)
             a1 = (e0, e1, e2, e3)
             k1v = _accel4(a0, F, inv_m)
