@@ -1,6 +1,7 @@
 """Speed and memory of scenario batches against nominal batches, and of the robust grid.
 
     python studies/benchmark_robust.py            # batches of 2 000 rows, best of three
+    python studies/benchmark_robust.py --repeat 12   # best and median of twelve
     python studies/benchmark_robust.py --full     # also the robust 15^4 grid, 9 scenarios
 
 A scenario batch (designs x scenarios in one simulate_batch call) is compared with the
@@ -32,6 +33,9 @@ def main(argv=None):
     parser.add_argument("--rows", type=int, default=2000, help="rows per batch")
     parser.add_argument("--full", action="store_true", help="also time the robust 15^4 grid")
     parser.add_argument("--n-jobs", type=int, default=2)
+    parser.add_argument(
+        "--repeat", type=int, default=3, help="interleaved repetitions (best and median kept)"
+    )
     args = parser.parse_args(argv)
 
     rng = np.random.default_rng(0)
@@ -62,18 +66,21 @@ def main(argv=None):
             lambda: scenarios.simulate(X_rob, levelling="fixed", n_jobs=args.n_jobs),
         ),
     }
-    # interleaved repetitions, best of three: the shared machine's speed drifts
-    best = dict.fromkeys(cases, np.inf)
-    for _ in range(3):
+    # interleaved repetitions, best kept: the shared machine's speed drifts
+    times = {name: [] for name in cases}
+    for _ in range(args.repeat):
         for name, (_, fn) in cases.items():
             t0 = time.perf_counter()
             fn()
-            best[name] = min(best[name], time.perf_counter() - t0)
+            times[name].append(time.perf_counter() - t0)
+    best = {name: min(t) for name, t in times.items()}
     rates = {name: rows * PAPER_DURATION / best[name] for name, (rows, _) in cases.items()}
     for name, (rows, _) in cases.items():
+        median = rows * PAPER_DURATION / float(np.median(times[name]))
         print(
             f"{name:24s}: {rows} rows in {best[name]:.2f} s, {rates[name]:,.0f} design-s/s "
-            f"({rates[name] / rates['nominal batch']:.2f} x nominal, "
+            f"(median of {args.repeat}: {median:,.0f}; "
+            f"{rates[name] / rates['nominal batch']:.2f} x nominal, "
             f"{rates[name] / rates['scenario loop, ideal']:.2f} x the loop)"
         )
     rate = rates["scenario batch, fixed"]
