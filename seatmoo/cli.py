@@ -37,6 +37,7 @@ examples:
   seatmoo robust grid --group R44-I --masses 3 --seeds 1 2 3 --levelling fixed
                                        the grid over children x records, aggregated
   seatmoo robust nsga2 --group R44-I --masses 5 --seeds 1 2 3 4 5
+  seatmoo robust grid --body child --levelling fixed   the children as bodies
   seatmoo pick grid-... --weights 0.5 0.5  one design of the front by pseudo-weights
   seatmoo pick grid-... --method budget --max-rs 40   lowest SEAT with RS <= 40 mm
   seatmoo card grid-... 12 --out card.png  one-page card of front design 12
@@ -214,8 +215,9 @@ def _add_robust(sub) -> None:
         description="Designs judged over the children of a seat group (WHO weight-for-age "
         "quantiles) times noise records; objectives aggregated over the scenarios. Runs are "
         "kept in the store (work in progress in <store>/.work/) and resume after an "
-        "interruption. Stored robust runs record SEAT and RS of the rigid mass: the "
-        "--objectives and --body of grid and nsga2 have no counterpart here.",
+        "interruption. Stored robust runs record SEAT and RS (of the seat pan with --body "
+        "child, the child's masses following each scenario's); --objectives of grid has "
+        "no counterpart here.",
     )
     robust.add_argument("kind", choices=("grid", "nsga2"), help="grid or NSGA-II")
     robust.add_argument("--group", default="R44-I", choices=sorted(GROUPS), help="seat group")
@@ -237,6 +239,7 @@ def _add_robust(sub) -> None:
     robust.add_argument("--seed", type=int, default=1, help="seed of NSGA-II (1)")
     robust.add_argument("--pop-size", type=int, default=40, help="population size (40)")
     robust.add_argument("--n-gen", type=int, default=25, help="generations (25)")
+    _add_model_options(robust, objectives=False)
     _add_run_options(robust)
 
 
@@ -272,6 +275,7 @@ def _robust(args, store) -> int:
         rs_aggregate=args.rs_aggregate,
         n_jobs=args.n_jobs,
         weighting=args.weighting,
+        body=args.body,
     )
     options = {"n_jobs": args.n_jobs, "progress": not args.quiet}
     backend = {"backend": "dask", "scheduler": args.scheduler} if args.scheduler else {}
@@ -285,6 +289,7 @@ def _robust(args, store) -> int:
             store=store,
             chunk_size=args.chunk_size,
             weighting=args.weighting,
+            body=problem.body,
             **options,
             **backend,
         )

@@ -180,7 +180,7 @@ def test_unsupported_combinations_are_one_line_errors(capsys, store):
         [*grid, "--objectives", "comfort"],
         [*grid, "--body", "adult"],
         ["nsga2", "--store", store, "--objectives", "seat", "rs", "vdv_ratio"],
-        ["robust", "grid", "--store", store, "--body", "child"],
+        ["robust", "grid", "--store", store, "--objectives", "seat", "rs"],
     ):
         with pytest.raises(SystemExit) as info:
             main(argv)
@@ -193,3 +193,29 @@ def test_unsupported_combinations_are_one_line_errors(capsys, store):
         capsys, *grid, "--body", "child", "--objectives", "seat", "mtvv", "body_band_rms_4_10"
     )
     assert code == 0, err
+
+
+def test_robust_runs_take_the_body_model(capsys, store):
+    from seatmoo.cli import _excitation, _levelling, build_parser
+    from seatmoo.robust_runs import robust_grid
+    from seatmoo.scenarios import ScenarioSet
+
+    robust = ["robust", "grid", "--levels", "2", "--masses", "2", "--seeds", "1"]
+    base = [*robust, "--store", store, *SHORT, "--levelling", "fixed"]
+    rigid = run_id(capsys, *base)
+    assert run_id(capsys, *base, "--body", "rigid") == rigid  # the default keeps the id
+    child = run_id(capsys, *base, "--body", "child")
+    assert child != rigid
+    stored = ResultStore(store).load(child)
+    assert stored.config["body"] == body_config("child")
+    # the same run from Python, with the body model: the same tables, bit for bit
+    args = build_parser().parse_args([*robust, *SHORT])
+    scenarios = ScenarioSet.for_group("R44-I", 2, [1], excitation=_excitation(args))
+    direct = robust_grid(
+        2, scenarios, levelling=_levelling("fixed", "R44-I"), body="child", progress=False
+    )
+    assert stored.scenario_table.equals(direct.scenario_table)
+    # and the body moves against the pan: SEAT changes by more than the last bits
+    rigid_seat = ResultStore(store).load(rigid).scenario_table["seat"].to_numpy()
+    change = np.abs(stored.scenario_table["seat"].to_numpy() / rigid_seat - 1.0)
+    assert np.isfinite(change).all() and change.min() > 1e-3, change
