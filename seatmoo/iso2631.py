@@ -166,6 +166,9 @@ FREQUENCY_RANGE = MappingProxyType(
 #: The floor is therefore where the weighting itself stops being reproducible: at 50 Hz
 #: the digital Wk stays within 1.9 % of the analogue one over 0.5-10 Hz, at 25 Hz the
 #: bilinear transform can no longer place the 12.5 Hz transition (33 % off at 10 Hz).
+#: The same floor serves the other weightings; over 0.5-10 Hz the digital Wd and We are
+#: 13 % off at 50 Hz and 3.2 % at 100 Hz (their 2 Hz transition is prewarped at 2 Hz; see
+#: :func:`weighting_sos`), Wc 4.1 % and 0.9 %, Wj as Wk.
 #: Any plausible unit slip lands far below it: a time column in milliseconds makes fs
 #: 1000x too low (a 200 Hz record reads as 0.2 Hz), in minutes 60x too high. Wf, defined
 #: to 0.5 Hz, has the Nyquist rate of its range, 1 Hz. Between the floor and twice the
@@ -367,6 +370,23 @@ def weighting_sos(name, fs):
     200 Hz      0.1 - 10 Hz       0.11 % (at 9.9 Hz)
     200 Hz      0.1 - 20 Hz       1.9 % (at 20 Hz)
     ==========  ================  ==================
+
+The other weightings over 0.5-10 Hz (the band of the paper's floor vibration), largest
+relative error of the magnitude; Wd and We fall as ``1/f`` from their 2 Hz transition,
+prewarped at 2 Hz, so the warping at 10 Hz shows fully:
+
+=========  =======  =======  =======  =======  =======
+``fs``     Wk       Wc       Wd       We       Wj
+=========  =======  =======  =======  =======  =======
+50 Hz      1.9 %    4.1 %    13 %     13 %     1.7 %
+100 Hz     0.43 %   0.90 %   3.2 %    3.3 %    0.42 %
+200 Hz     0.11 %   0.22 %   0.80 %   0.82 %   0.10 %
+400 Hz     0.03 %   0.05 %   0.20 %   0.20 %   0.03 %
+1000 Hz    0.005 %  0.008 %  0.03 %   0.03 %   0.004 %
+=========  =======  =======  =======  =======  =======
+
+The simulator weighs the seat at 200 Hz or more (the step rate), so a SEAT with Wd or We
+carries up to 0.8 % of this error where a Wk SEAT carries 0.1 %.
 
     References
     ----------

@@ -274,3 +274,21 @@ def test_wk_is_reproducible_at_its_sampling_floor():
     _, h = signal.sosfreqz(iso2631.weighting_sos("Wk", fs), worN=f, fs=fs)
     error = np.abs(np.abs(h) / iso2631.weighting_magnitude("Wk", f) - 1)
     assert error.max() < 0.02
+
+
+@pytest.mark.parametrize(
+    "name, fs, documented",
+    [("Wk", 200.0, 0.11), ("Wc", 200.0, 0.22), ("Wd", 200.0, 0.80), ("We", 200.0, 0.82),
+     ("Wj", 200.0, 0.10), ("Wd", 100.0, 3.2), ("Wk", 50.0, 1.9)],
+)  # fmt: skip
+def test_digital_weightings_are_as_accurate_as_documented(name, fs, documented):
+    # The table in weighting_sos's Notes: the largest relative error [%] of the digital
+    # magnitude against the analogue one over 0.5-10 Hz, rounded to the digits shown;
+    # half a unit of the last digit is the rounding.
+    from scipy import signal
+
+    f = np.linspace(0.5, 10.0, 800)
+    _, h = signal.sosfreqz(iso2631.weighting_sos(name, fs), worN=f, fs=fs)
+    error = 100 * np.max(np.abs(np.abs(h) / iso2631.weighting_magnitude(name, f) - 1))
+    digits = len(str(documented).split(".")[1])
+    assert abs(error - documented) <= 0.5 * 10.0**-digits, error
