@@ -1,8 +1,8 @@
 """Test configuration and helpers shared by the whole suite.
 
 The helpers are plain functions, imported by the test modules with
-``from conftest import sine, snapshot`` (the tests folder is on ``sys.path`` under
-pytest's default import mode).
+``from conftest import sine, snapshot, run_cli, bumper_slope`` (the tests folder is on
+``sys.path`` under pytest's default import mode).
 """
 
 from pathlib import Path
@@ -28,3 +28,21 @@ def snapshot(folder):
     return {
         p.relative_to(folder): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()
     }
+
+
+def run_cli(capsys, *argv):
+    """``(exit code, stdout, stderr)`` of ``seatmoo *argv`` run in this process."""
+    from seatmoo.cli import main
+
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def bumper_slope(x, design, params):
+    """|dF_b/dr| at |r| = x [N/m] by a central difference (the law is convex past q_C)."""
+    from seatmoo import forces
+
+    eps = 1e-7
+    f = forces.bumper(np.array([x - eps, x + eps]), design[1], params)
+    return abs(f[1] - f[0]) / (2 * eps)

@@ -4,8 +4,9 @@ seatmoo.metrics on recorded histories."""
 
 import numpy as np
 import pytest
+from conftest import bumper_slope
 
-from seatmoo import forces, metrics
+from seatmoo import metrics
 from seatmoo.excitation import band_limited_noise
 from seatmoo.parameters import SeatParameters
 from seatmoo.simulation import BODY_COLUMNS, RESULT_COLUMNS, simulate, simulate_history
@@ -30,13 +31,6 @@ def record_200():
     return band_limited_noise(30.0, 200.0, rms=ROUGH, seed=3)
 
 
-def _bumper_slope(x, design, params):
-    """|dF_b/dr| at |r| = x [N/m] by a central difference (the law is convex past q_C)."""
-    eps = 1e-7
-    f = forces.bumper(np.array([x - eps, x + eps]), design[1], params)
-    return abs(f[1] - f[0]) / (2 * eps)
-
-
 def test_body_kernel_streams_the_extras_as_the_references_at_200_hz(record_200):
     # At 200 Hz a step is a sample: the body kernel weighs exactly the samples
     # simulate_history records (the same kernel, the same trajectory, the same filter
@@ -59,7 +53,7 @@ def test_body_kernel_streams_the_extras_as_the_references_at_200_hz(record_200):
         # samples', above them by at most the slope there times RS's excess
         excess = table["rs"][i] - ref["rs"]
         assert 0.0 <= excess < 1e-3 * ref["rs"]
-        slope = _bumper_slope(max(-table["r_min"][i], table["r_max"][i]), x, params)
+        slope = bumper_slope(max(-table["r_min"][i], table["r_max"][i]), x, params)
         streamed, sampled = table["bumper_force_max"][i], ref["bumper_force_max"]
         assert sampled <= streamed <= sampled + slope * excess + 1e-9, i
     assert table["contact_time"].min() > 0.05  # the end stops are exercised

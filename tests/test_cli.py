@@ -9,7 +9,7 @@ import sys
 from pathlib import Path
 
 import pytest
-from conftest import snapshot
+from conftest import run_cli, snapshot
 
 from seatmoo.cli import main
 
@@ -23,10 +23,7 @@ def store(tmp_path):
     return str(tmp_path / "store")
 
 
-def run(capsys, *argv):
-    code = main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
+run = run_cli
 
 
 def test_help_has_examples(capsys):

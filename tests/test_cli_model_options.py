@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import snapshot
+from conftest import run_cli, snapshot
 
 import seatmoo
 from seatmoo import metrics
@@ -26,10 +26,7 @@ def store(tmp_path):
     return str(tmp_path / "store")
 
 
-def run(capsys, *argv):
-    code = main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
+run = run_cli
 
 
 def run_id(capsys, *argv):

@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from conftest import bumper_slope
 
 from seatmoo import forces, metrics
 from seatmoo.excitation import band_limited_noise
@@ -29,13 +30,6 @@ def record_200():
 @pytest.fixture(scope="module")
 def record_1000():
     return band_limited_noise(30.0, 1000.0, rms=ROUGH, seed=3)
-
-
-def _bumper_slope(x, design, params):
-    """|dF_b/dr| at |r| = x [N/m] by a central difference (the law is convex past q_C)."""
-    eps = 1e-7
-    f = forces.bumper(np.array([x - eps, x + eps]), design[1], params)
-    return abs(f[1] - f[0]) / (2 * eps)
 
 
 def test_default_columns_and_values_are_unchanged_by_asking_for_more(record_200):
@@ -68,7 +62,7 @@ def test_streamed_equal_the_references_at_200_hz(record_200):
         excess = table["rs"][i] - ref["rs"]
         assert 0.0 <= excess < 1e-3 * ref["rs"]  # between-sample extremes, 5 ms apart
         x_max = max(-table["r_min"][i], table["r_max"][i])
-        slope = _bumper_slope(x_max, x, params)
+        slope = bumper_slope(x_max, x, params)
         streamed, sampled = table["bumper_force_max"][i], ref["bumper_force_max"]
         assert sampled <= streamed <= sampled + slope * excess + 1e-9, i
     assert table["contact_time"].min() > 0.05  # the end stops are exercised
