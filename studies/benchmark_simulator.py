@@ -13,6 +13,8 @@ Measures, in one process and on the paper preset's record (60 s at 200 Hz):
   compile time) and with the cache filled;
 * peak memory: the process's maximum resident set and the largest numpy allocation
   during ``simulate`` (tracemalloc);
+* the cost of streaming every objective of the rigid mass (VDV, MTVV, peak, band r.m.s.,
+  end-stop contact) as a ratio to SEAT and RS alone, same designs, one worker;
 * the cost of the biodynamic child (``body="child"``) per design-second, as a ratio to
   the rigid mass measured in this process on the same designs, one worker, and the
   ratio of a rigid mass as light as the child's seat pan (the part of the cost due to
@@ -147,6 +149,26 @@ def body_cost_ratio(designs, record, params, repeat):
         n_sub["rigid"],
         n_sub["child"],
     )
+
+
+def extras_cost_ratio(designs, record, params, repeat):
+    """Wall time with every streamed objective of the rigid mass over SEAT and RS alone.
+
+    Same designs, one worker, best of ``repeat``, interleaved. Returns ``(ratio, names)``.
+    """
+    from seatmoo.metrics import BODY_OBJECTIVES, OBJECTIVES
+
+    names = [n for n in OBJECTIVES if n not in BODY_OBJECTIVES]
+    cases = {"plain": None, "extras": names}
+    for objectives in cases.values():
+        seatmoo.simulate(designs[:4], record, params, objectives=objectives)  # warm
+    best = dict.fromkeys(cases, np.inf)
+    for _ in range(repeat):
+        for name, objectives in cases.items():
+            t0 = time.perf_counter()
+            seatmoo.simulate(designs, record, params, objectives=objectives, n_jobs=1)
+            best[name] = min(best[name], time.perf_counter() - t0)
+    return best["extras"] / best["plain"], names
 
 
 def baseline_simulate(X, record, params, n_jobs=-1, chunk=256):
@@ -399,6 +421,9 @@ def main(argv=None):
     body_ratio, light_ratio, n_sub_rigid, n_sub_child = body_cost_ratio(
         sample[: args.body_sample], record, params, args.repeat
     )
+    extras_ratio, extras = extras_cost_ratio(
+        sample[: args.body_sample], record, params, args.repeat
+    )
 
     figures = {
         "record": f"{duration:g} s at {record.fs:g} Hz",
@@ -420,6 +445,7 @@ def main(argv=None):
         "light_rigid_cost_ratio": light_ratio,
         "mean_substeps_rigid": n_sub_rigid,
         "mean_substeps_child": n_sub_child,
+        "streamed_objectives_cost_ratio": extras_ratio,
         **kernel_figures,
     }
     print(
@@ -453,6 +479,10 @@ def main(argv=None):
         f"({min(args.body_sample, sample.shape[0])} designs, 1 worker; mean substeps "
         f"{n_sub_child:.2f} vs {n_sub_rigid:.2f}); a rigid mass as light as the child's "
         f"seat pan: x{light_ratio:.2f}"
+    )
+    print(
+        f"  streamed objectives ({', '.join(extras)}): x{extras_ratio:.2f} the time of SEAT "
+        "and RS alone (same designs, 1 worker)"
     )
     if args.json:
         with open(args.json, "w") as fh:
