@@ -27,8 +27,8 @@ acts on (``m_r``, not ``m``) both enter it.
 
 At every sample the pan acceleration is pushed through the weighting filter (SEAT, as
 ISO 10326-1 measures it) and so is the body's absolute acceleration ``-(omega^2 u +
-2 zeta omega w)``; both go through the rigid kernel's :func:`seatmoo._kernel._accumulate`
-(the stroke through its :func:`seatmoo._kernel._stroke_point`), which accumulates the
+2 zeta omega w)``; both go through the rigid kernel's :func:`seatmoo._kernel.accumulate`
+(the stroke through its :func:`seatmoo._kernel.stroke_point`), which accumulates the
 squares and, given the streamed-objective states (:func:`seatmoo._kernel.extra_state`,
 one for the pan and one for the body, each only when objectives of it are asked for),
 the extra objectives; without them (None) numba compiles the batch apart with those
@@ -63,11 +63,11 @@ from seatmoo._kernel import (
     SWEEP_FRACTION,
     V_LIMIT,
     Z_TARGET,
-    _accumulate,
-    _stroke_point,
+    accumulate,
     base_at,
     max_chord_slope,
     rk4_combine,
+    stroke_point,
     turning_point,
 )
 from seatmoo.body import mode_acceleration_eval, mode_force_eval, pan_acceleration_eval
@@ -148,13 +148,13 @@ def required_substeps_body(h, vmax, rmax, c, body):
 def _feed(pan, body, zp1, zp2, zb1, zb2, sos, s_pan, s_body, count, ex, eb, band):
     """Feed one pan and one body acceleration sample [m/s^2] to their accumulated sums.
 
-    Both go through the rigid kernel's :func:`seatmoo._kernel._accumulate`: the
+    Both go through the rigid kernel's :func:`seatmoo._kernel.accumulate`: the
     weighting filter and its sum of squares, and, with the streamed-objective states
     ``ex`` (pan) and ``eb`` (body) of :func:`seatmoo._kernel.extra_state`, the extras
     (None: SEAT only, the branches pruned at compile time).
     """
-    s_pan = _accumulate(pan, zp1, zp2, sos, s_pan, count, ex, band)
-    s_body = _accumulate(body, zb1, zb2, sos, s_body, count, eb, band)
+    s_pan = accumulate(pan, zp1, zp2, sos, s_pan, count, ex, band)
+    s_body = accumulate(body, zb1, zb2, sos, s_body, count, eb, band)
     return s_pan, s_body
 
 
@@ -229,7 +229,7 @@ def run_pair_body(
     ``v``, pan and body accelerations are written at every sample. ``exA``, ``exB``
     receive the designs' streamed-objective states of the pan acceleration and the
     stroke, ``ebA``, ``ebB`` those of the body acceleration (the rigid kernel's
-    :func:`seatmoo._kernel._accumulate` and :func:`seatmoo._kernel._stroke_point`,
+    :func:`seatmoo._kernel.accumulate` and :func:`seatmoo._kernel.stroke_point`,
     ``band`` the band pass of the filter rate); None for the pan's pair or the body's
     pair (or both) leaves those out (compiled apart, the branches pruned).
     """
@@ -282,7 +282,7 @@ def run_pair_body(
             if counted:
                 loA = min(loA, rA)
                 hiA = max(hiA, rA)
-                _stroke_point(exA, rA, cA[1])
+                stroke_point(exA, rA, cA[1])
             if record:
                 out[0, k] = rA
                 out[1, k] = vA
@@ -298,7 +298,7 @@ def run_pair_body(
             if counted:
                 loB = min(loB, rB)
                 hiB = max(hiB, rB)
-                _stroke_point(exB, rB, cB[1])
+                stroke_point(exB, rB, cB[1])
         if k == n_steps or not (onA or onB):
             break
         span = min(L, last - i0)

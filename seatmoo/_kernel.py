@@ -33,10 +33,10 @@ are identical however the designs are chunked, ordered or grouped.
 
 The seat acceleration ``-(F + f0)/m`` is fed to the weighting filter at the step ends
 (:func:`weigh4`, the four lanes at once) and at the filter points inside a step of a slow
-record (:func:`weigh`, lane by lane); one design's point is fed by :func:`_accumulate` (used by the
+record (:func:`weigh`, lane by lane); one design's point is fed by :func:`accumulate` (used by the
 body kernel). The objectives beyond SEAT and RS (VDV, MTVV, peak, 4-10 Hz band r.m.s.,
 end-stop contact) are streamed from each weighted point by :func:`stream_extra` and
-:func:`_stroke_point` into a per-design state (:func:`extra_state`: a few scalars, the
+:func:`stroke_point` into a per-design state (:func:`extra_state`: a few scalars, the
 band filter's states and, for MTVV, a ring of one running window); without
 that state (``None``) numba compiles the batch apart with those branches removed.
 """
@@ -412,7 +412,7 @@ def stream_extra(x, seat_acc, count, ex, band):
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _accumulate(seat_acc, z1, z2, sos, sum_sq, count, ex, band):
+def accumulate(seat_acc, z1, z2, sos, sum_sq, count, ex, band):
     """Feed one seat-acceleration sample [m/s^2] to the accumulated objectives.
 
     The filter states always advance; the weighted sample's square is added only when
@@ -430,7 +430,7 @@ def _accumulate(seat_acc, z1, z2, sos, sum_sq, count, ex, band):
 
 @njit(cache=True, nogil=True, inline="always")
 def _feed_row(seat_acc, Z1, Z2, q, sos, sums, count, EX, band):
-    """:func:`_accumulate` for lane ``q`` of a group (its states in columns ``q``)."""
+    """:func:`accumulate` for lane ``q`` of a group (its states in columns ``q``)."""
     x = weigh(seat_acc, Z1[:, q], Z2[:, q], sos)
     if count:
         sums[q] += x * x
@@ -439,7 +439,7 @@ def _feed_row(seat_acc, Z1, Z2, q, sos, sums, count, EX, band):
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _stroke_point(ex, r, g1):
+def stroke_point(ex, r, g1):
     """Count one point of the stroke (after the warmup) and whether it is in contact."""
     if ex is not None:
         ex[X_STROKE_POINTS] += 1.0
@@ -663,7 +663,7 @@ def _advance(
                 lo[q] = min(lo[q], r[q])
                 hi[q] = max(hi[q], r[q])
                 if EX is not None:
-                    _stroke_point(EX[q], r[q], g1[q])
+                    stroke_point(EX[q], r[q], g1[q])
         if record and on[0]:
             r_out[k] = r[0]
             v_out[k] = v[0]
@@ -765,7 +765,7 @@ def run_group(
     :data:`CHECK_EVERY` steps). If ``r_out`` has the record's length (use with ``L = 1``),
     lane 0's ``r``, ``v`` and seat acceleration are written at every sample. ``EX`` is
     (4, :func:`extra_state`): the lanes' streamed-objective states (:func:`stream_extra`,
-    :func:`_stroke_point`; ``band`` is the band-pass of the filter rate), or None: then
+    :func:`stroke_point`; ``band`` is the band-pass of the filter rate), or None: then
     nothing beyond SEAT and RS is computed (numba compiles that case apart, its branches
     pruned).
     """

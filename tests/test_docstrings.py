@@ -271,3 +271,33 @@ def test_signature_parameters_are_documented():
 def test_a_documented_function_passes(name):
     obj = PUBLIC[name]
     assert set(_checked_signature(obj)) == set(_documented(obj))
+
+
+def test_no_module_imports_another_modules_private_names():
+    # Private names stay private: a helper shared across modules gets a public name
+    # (the rule of the README's layer table). Parsed, so that names inside parenthesised
+    # multi-line imports count too.
+    import ast
+    from pathlib import Path
+
+    import seatmoo
+
+    root = Path(seatmoo.__file__).parent
+
+    def is_module(package, name):  # ``from seatmoo import _kernel``: a module, not a name
+        folder = root.joinpath(*package.split(".")[1:])
+        return (folder / f"{name}.py").exists() or (folder / name / "__init__.py").exists()
+
+    offenders = []
+    for path in root.rglob("*.py"):
+        tree = ast.parse(path.read_text())
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ImportFrom) and (node.module or "").startswith("seatmoo"):
+                offenders += [
+                    f"{path.name}: {node.module}.{a.name}"
+                    for a in node.names
+                    if a.name.startswith("_")
+                    and not a.name.startswith("__")
+                    and not is_module(node.module, a.name)
+                ]
+    assert offenders == []
