@@ -442,6 +442,18 @@ def _settle(q, res, sum_sq, r_min, r_max, status, n_sub, n_out, again, body_sq):
 
 
 @njit(cache=True, nogil=True)
+def _rows(states, i, j):
+    """Rows ``i`` and ``j`` of streamed-objective ``states``, or ``(None, None)``.
+
+    A function of its own so that numba compiles the None case apart: the pair kernel
+    then receives None and its ``is None`` branches are pruned.
+    """
+    if states is None:
+        return None, None
+    return states[i], states[j]
+
+
+@njit(cache=True, nogil=True)
 def run_batch_body(C, rec, h, L, Q, X, P, Bd, r0, f0, sos, i_start, out, band, extra, extra_b):
     """Run every row of ``X`` carrying its body mode ``Bd[i]`` to a trustworthy substep count.
 
@@ -481,32 +493,13 @@ def run_batch_body(C, rec, h, L, Q, X, P, Bd, r0, f0, sos, i_start, out, band, e
             i = queue[g]
             pair = g + 1 < queue.shape[0]
             j = queue[g + 1] if pair else i
-            # numba prunes the branches not taken at compile time (a plain "is None" each)
-            if extra is None:
-                if extra_b is None:  # SEAT, RS and the body's r.m.s. only
-                    res = run_pair_body(
-                        C[rec[i]], C[rec[j]], h, L, Q, coefs[i], coefs[j], Bd[i], Bd[j], r0[i],
-                        r0[j], f0[i], f0[j], sos, n_sub[i], n_sub[j], n_out[i], n_out[j], pair,
-                        i_start, out, band, None, None, None, None,
-                    )  # fmt: skip
-                else:  # the body's extras
-                    res = run_pair_body(
-                        C[rec[i]], C[rec[j]], h, L, Q, coefs[i], coefs[j], Bd[i], Bd[j], r0[i],
-                        r0[j], f0[i], f0[j], sos, n_sub[i], n_sub[j], n_out[i], n_out[j], pair,
-                        i_start, out, band, None, None, extra_b[i], extra_b[j],
-                    )  # fmt: skip
-            elif extra_b is None:  # the pan's extras
-                res = run_pair_body(
-                    C[rec[i]], C[rec[j]], h, L, Q, coefs[i], coefs[j], Bd[i], Bd[j], r0[i],
-                    r0[j], f0[i], f0[j], sos, n_sub[i], n_sub[j], n_out[i], n_out[j], pair,
-                    i_start, out, band, extra[i], extra[j], None, None,
-                )  # fmt: skip
-            else:
-                res = run_pair_body(
-                    C[rec[i]], C[rec[j]], h, L, Q, coefs[i], coefs[j], Bd[i], Bd[j], r0[i],
-                    r0[j], f0[i], f0[j], sos, n_sub[i], n_sub[j], n_out[i], n_out[j], pair,
-                    i_start, out, band, extra[i], extra[j], extra_b[i], extra_b[j],
-                )  # fmt: skip
+            exA, exB = _rows(extra, i, j)  # (None, None): pruned at compile time
+            ebA, ebB = _rows(extra_b, i, j)
+            res = run_pair_body(
+                C[rec[i]], C[rec[j]], h, L, Q, coefs[i], coefs[j], Bd[i], Bd[j], r0[i],
+                r0[j], f0[i], f0[j], sos, n_sub[i], n_sub[j], n_out[i], n_out[j], pair,
+                i_start, out, band, exA, exB, ebA, ebB,
+            )  # fmt: skip
             sA, loA, hiA, stA, nzA, noA, qA, sB, loB, hiB, stB, nzB, noB, qB = res
             resA = (sA, loA, hiA, stA, nzA, noA, qA)
             _settle(i, resA, sum_sq, r_min, r_max, status, n_sub, n_out, again, body_sq)

@@ -829,6 +829,18 @@ def run_group(
     return sums, lo, hi, status, need
 
 
+@njit(cache=True, nogil=True)
+def _streamed(extra, states):
+    """``states`` when ``extra`` holds streamed-objective states, else None.
+
+    A function of its own so that numba compiles the None case apart: with ``extra``
+    None it returns None, and the callee's ``is None`` branches are pruned.
+    """
+    if extra is None:
+        return None
+    return states
+
+
 @njit(cache=True, nogil=True, inline="always")
 def _settle(q, s, lo, hi, st, need, sum_sq, r_min, r_max, status, n_sub, again):
     """Record design ``q``'s run, or queue it again with more substeps."""
@@ -899,16 +911,12 @@ def run_batch(C, rec, h, L, Q, X, P, r0, f0, sos, i_start, r_out, v_out, acc_out
             f0s = (f0[i0], f0[i1], f0[i2], f0[i3])
             ns = (n_sub[i0], n_sub[i1], n_sub[i2], n_sub[i3])
             act = (True, size > 1, size > 2, size > 3)
-            if extra is None:  # pruned at compile time: SEAT and RS only
-                sums, lo, hi, st, need = run_group(
-                    Cs, h, L, Q, cs, ms, r0s, f0s, sos, ns, act, i_start, r_out, v_out,
-                    acc_out, band, None,
-                )  # fmt: skip
-            else:
-                sums, lo, hi, st, need = run_group(
-                    Cs, h, L, Q, cs, ms, r0s, f0s, sos, ns, act, i_start, r_out, v_out,
-                    acc_out, band, lanes,
-                )  # fmt: skip
+            EX = _streamed(extra, lanes)  # None: SEAT and RS only, pruned at compile time
+            sums, lo, hi, st, need = run_group(
+                Cs, h, L, Q, cs, ms, r0s, f0s, sos, ns, act, i_start, r_out, v_out, acc_out,
+                band, EX,
+            )  # fmt: skip
+            if extra is not None:
                 for q in range(size):  # the lanes' streamed states back to their rows
                     extra[queue[g + q]] = lanes[q]
             for q in range(size):
