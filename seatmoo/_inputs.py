@@ -9,7 +9,22 @@ from seatmoo.design import VARIABLES, DesignSpace
 from seatmoo.excitation import Excitation
 from seatmoo.parameters import SeatParameters
 
-__all__ = ["check_inputs"]
+__all__ = ["METHODS", "check_method", "check_inputs"]
+
+#: Integrators of a simulation: the compiled kernel and the scipy reference.
+METHODS = ("fast", "reference")
+
+
+def check_method(method):
+    """Refuse a ``method`` that is not one of :data:`METHODS`.
+
+    Parameters
+    ----------
+    method : str
+        The integrator asked for.
+    """
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
 
 
 def check_inputs(designs, excitation, params, weighting, warmup, space):

@@ -13,14 +13,12 @@ import numpy as np
 import pandas as pd
 
 from seatmoo import _kernel, iso2631
-from seatmoo._inputs import check_inputs
+from seatmoo._inputs import check_inputs, check_method
 from seatmoo.design import DesignSpace
 from seatmoo.excitation import Excitation
 from seatmoo.parameters import SeatParameters
 
 __all__ = ["SimulationHistory", "simulate_history"]
-
-_METHODS = ("fast", "reference")
 
 
 @dataclass(frozen=True, eq=False)
@@ -180,8 +178,7 @@ def simulate_history(
     -------
     SimulationHistory
     """
-    if method not in _METHODS:
-        raise ValueError(f"method must be one of {_METHODS}, got {method!r}")
+    check_method(method)
     from seatmoo.body import resolve_body
 
     model = resolve_body(body)

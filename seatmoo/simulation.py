@@ -30,7 +30,7 @@ import numpy as np
 import pandas as pd
 
 from seatmoo import _kernel, iso2631
-from seatmoo._inputs import check_inputs
+from seatmoo._inputs import check_inputs, check_method
 from seatmoo.design import VARIABLES, DesignSpace
 from seatmoo.excitation import Excitation
 from seatmoo.parameters import PARAMETER_INDEX, SeatParameters
@@ -62,7 +62,6 @@ RESULT_COLUMNS = (
 #: the base's, the seat-to-body counterpart of SEAT [-].
 BODY_COLUMNS = ("body_seat", "body_rms_w")
 
-_METHODS = ("fast", "reference")
 _EMPTY_DTYPES = {"status": object, "n_sub": np.int64}
 
 
@@ -455,8 +454,7 @@ def simulate_batch(
     body's absolute acceleration ``q_j'' = -(omega_j^2 u_j + 2 zeta_j omega_j u_j')``
     holds no ``g``: gravity changes the accelerations only through where the seat rests.
     """
-    if method not in _METHODS:
-        raise ValueError(f"method must be one of {_METHODS}, got {method!r}")
+    check_method(method)
     extras = _extra_names(objectives, body)
     model = _body_model(body)
     streamed = [n for n in extras if model is None or n not in BODY_COLUMNS]
