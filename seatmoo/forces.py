@@ -222,9 +222,18 @@ def position_force_eval(r, c):
 
 
 @njit(cache=True, nogil=True)
+def velocity_force_from_exponentials(v, c, e_st, e_coul):
+    """Damper plus friction force [N] from the exponentials of :func:`total_exponents`."""
+    return damper_eval(v, c[5], c[6], c[7], c[8]) + friction_from_exponentials(
+        v, e_st, e_coul, c[9], c[10], c[11]
+    )
+
+
+@njit(cache=True, nogil=True)
 def velocity_force_eval(v, c):
     """Damper plus friction force [N] for coefficients ``c`` of :func:`design_coefficients`."""
-    return damper_eval(v, c[5], c[6], c[7], c[8]) + friction_eval(v, c[9], c[10], c[11], c[12])
+    z_st, z_coul = total_exponents(v, c)
+    return velocity_force_from_exponentials(v, c, math.exp(z_st), math.exp(z_coul))
 
 
 @njit(cache=True, nogil=True)
@@ -245,10 +254,7 @@ def total_from_exponentials(r, v, c, e_st, e_coul):
 
     With ``math.exp`` of the arguments this is :func:`total_eval` bit for bit.
     """
-    velocity = damper_eval(v, c[5], c[6], c[7], c[8]) + friction_from_exponentials(
-        v, e_st, e_coul, c[9], c[10], c[11]
-    )
-    return position_force_eval(r, c) + velocity
+    return position_force_eval(r, c) + velocity_force_from_exponentials(v, c, e_st, e_coul)
 
 
 # ----------------------------------------------------------------- ufuncs over the laws
