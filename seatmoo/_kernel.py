@@ -608,7 +608,7 @@ def _advance(
     k_from,
     k_to,
     n_steps,
-    grid,
+    n,
     lanes,
     Z1,
     Z2,
@@ -624,13 +624,15 @@ def _advance(
 ):
     """Steps ``k_from .. k_to`` of a group (:func:`run_group`): no slope scan inside.
 
-    ``lanes`` holds the lanes' ``(r, v, F)`` (updated); ``grid`` the integer plan
-    ``(last, half, mid_col, n_0..n_3)`` and the bookkeeping arrays as in
-    :func:`run_group`. Returns the last step done.
+    ``lanes`` holds the lanes' ``(r, v, F)`` (updated), ``n`` their substeps per step;
+    the bookkeeping arrays are as in :func:`run_group`. Returns the last step done.
     """
     C0, C1, C2, C3 = Cs
-    last, half, mid_col = grid[0], grid[1], grid[2]
-    n = (grid[3], grid[4], grid[5], grid[6])
+    last = C0.shape[0] - 1
+    # the middle of a step: a sample (L even) or the middle of the interval after sample
+    # i0 + L // 2 (L odd)
+    half = L // 2
+    mid_col = 0 if L % 2 == 0 else MIDPOINT
     H = L * h
     dt_n = (H / n[0], H / n[1], H / n[2], H / n[3])  # the substep without refinement
     record = r_out.shape[0] == C0.shape[0]
@@ -786,9 +788,6 @@ def run_group(
     need = np.zeros(GROUP, dtype=np.int64)
     on = np.array([active[0], active[1], active[2], active[3]])
     n = np.array([-(-n_in[q] // Q) * Q for q in range(GROUP)])  # whole substeps a point
-    # the middle of a step: a sample (L even) or the middle of the interval after sample
-    # i0 + L // 2 (L odd)
-    grid = np.array([last, L // 2, 0 if L % 2 == 0 else MIDPOINT, n[0], n[1], n[2], n[3]])
     if EX is not None:  # pruned at compile time when None
         EX[:] = 0.0
     F = _forces4(r0, (0.0, 0.0, 0.0, 0.0), c, f0)
@@ -804,7 +803,7 @@ def run_group(
         if k_from == n_steps:
             k_to = n_steps
         k = _advance(
-            Cs, h, L, Q, c, inv_m, f0, sos, band, EX, i_start, k_from, k_to, n_steps, grid,
+            Cs, h, L, Q, c, inv_m, f0, sos, band, EX, i_start, k_from, k_to, n_steps, n,
             lanes, Z1, Z2, sums, lo, hi, v_abs, r_abs, on, r_out, v_out, acc_out,
         )  # fmt: skip
         if k_to == n_steps or k < k_to:  # the end, or every lane stopped
