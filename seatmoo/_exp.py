@@ -4,10 +4,9 @@ The friction law (:func:`seatmoo.forces.friction_eval`) needs two exponentials p
 evaluation, and they are most of the integrator's arithmetic. :func:`exp4` evaluates four
 of them as one 4-lane vector (one AVX2 register on current x86 processors, two SSE2
 registers on older ones): the batch integrator runs four designs side by side and
-evaluates their eight exponentials of a stage in two such calls. :func:`exp` is the same
-algorithm on one number, operation for operation (the same bits; for tests and for
-one-lane use). The scalar force laws keep ``math.exp`` (the C library's, faster one lane
-at a time); the two agree to 2 units in the last place.
+evaluates their eight exponentials of a stage in two such calls. The scalar force laws
+keep ``math.exp`` (the C library's, faster one lane at a time); the two agree to 2 units
+in the last place.
 
 Algorithm (classical range reduction, written here from the textbook method):
 ``exp(z) = 2^k exp(r)`` with ``k = round(z / ln 2)`` and ``r = z - k ln 2`` (``ln 2`` split
@@ -17,7 +16,7 @@ by Estrin's scheme (pairs, then powers ``r^2, r^4, r^8``: a dependency chain of 
 operations instead of Horner's 26), and ``2^k`` built from its bits. ``k`` is read from the
 low bits of ``z / ln 2 + 1.5 * 2^52`` (exact for ``|z / ln 2| < 2^51``). Measured against
 ``numpy.exp`` (glibc) on 2e6 uniform arguments of ``[-708, 709]``: at most 2 units in the
-last place, 0.5 on average. Results below ``e^-708`` (3.3e-308, the edge of the normal
+last place, 0.4 on average. Results below ``e^-708`` (3.3e-308, the edge of the normal
 range) are flushed to 0, above ``e^709`` they are ``inf``; NaN propagates.
 
 No fused multiply-add is used (numba compiles without contraction), so the results are
@@ -30,10 +29,10 @@ import math
 from decimal import Decimal, localcontext
 
 from llvmlite import ir
-from numba import njit, types
+from numba import types
 from numba.extending import intrinsic
 
-__all__ = ["exp", "exp4", "EXP_MIN_ARG", "EXP_MAX_ARG"]
+__all__ = ["exp4", "EXP_MIN_ARG", "EXP_MAX_ARG"]
 
 
 def _constants():
@@ -59,48 +58,6 @@ EXP_MIN_ARG = -708.0
 EXP_MAX_ARG = 709.0
 
 
-@intrinsic
-def _float_bits(typingctx, x):
-    """The IEEE-754 bits of a float64, as an int64."""
-
-    def codegen(context, builder, signature, args):
-        return builder.bitcast(args[0], ir.IntType(64))
-
-    return types.int64(types.float64), codegen
-
-
-@intrinsic
-def _bits_float(typingctx, i):
-    """The float64 whose IEEE-754 bits are the int64 ``i``."""
-
-    def codegen(context, builder, signature, args):
-        return builder.bitcast(args[0], ir.DoubleType())
-
-    return types.float64(types.int64), codegen
-
-
-@njit(cache=True, nogil=True, inline="always")
-def exp(z):
-    """``e^z`` for a float64 ``z``, bit for bit the value of a lane of :func:`exp4`."""
-    if z < EXP_MIN_ARG:
-        return 0.0
-    if z > EXP_MAX_ARG:
-        return math.inf
-    kd = z * _INV_LN2 + _SHIFTER
-    kf = kd - _SHIFTER
-    k = _float_bits(kd) - _SHIFTER_BITS
-    r = (z - kf * _LN2_HI) - kf * _LN2_LO
-    r2 = r * r
-    r4 = r2 * r2
-    r8 = r4 * r4
-    s0 = (_C0 + _C1 * r) + (_C2 + _C3 * r) * r2
-    s1 = (_C4 + _C5 * r) + (_C6 + _C7 * r) * r2
-    s2 = (_C8 + _C9 * r) + (_C10 + _C11 * r) * r2
-    s3 = _C12 + _C13 * r
-    p = (s0 + s1 * r4) + (s2 + s3 * r4) * r8
-    return p * _bits_float((k + 1023) << 52)
-
-
 _V4 = ir.VectorType(ir.DoubleType(), 4)
 _I4 = ir.VectorType(ir.IntType(64), 4)
 
@@ -111,7 +68,7 @@ def _splat(x, vtype=_V4):
 
 @intrinsic
 def exp4(typingctx, a, b, c, d):
-    """``(e^a, e^b, e^c, e^d)``, evaluated as one 4-lane vector; each lane equals :func:`exp`."""
+    """``(e^a, e^b, e^c, e^d)``, evaluated as one 4-lane vector."""
     f8 = types.float64
     sig = types.UniTuple(f8, 4)(f8, f8, f8, f8)
 

@@ -7,15 +7,7 @@ import pytest
 from numba import njit
 
 from seatmoo import _kernel
-from seatmoo._exp import EXP_MAX_ARG, EXP_MIN_ARG, exp, exp4
-
-
-@njit
-def _scalar(z):
-    out = np.empty_like(z)
-    for i in range(z.size):
-        out[i] = exp(z[i])
-    return out
+from seatmoo._exp import EXP_MAX_ARG, EXP_MIN_ARG, exp4
 
 
 @njit
@@ -37,26 +29,17 @@ def test_exp_within_two_ulp_of_numpy(low, high):
     # place (0.4 on average) over these arguments. 2 ulp is 4.4e-16 relative, far below
     # anything the friction law's constants are known to.
     z = np.random.default_rng(7).uniform(low, high, 400_000)
-    got, ref = _scalar(z), np.exp(z)
+    got, ref = _vector(z), np.exp(z)
     ulp = np.abs(got - ref) / np.spacing(ref)
     assert ulp.max() <= 2.0
     assert ulp.mean() < 0.5
-
-
-def test_vector_lanes_equal_the_scalar_bit_for_bit():
-    # exp is exp4's one-lane twin: the same operations in the same order, so the same bits
-    # (what the ulp test above measures on exp holds for every lane of exp4).
-    rng = np.random.default_rng(3)
-    z = np.concatenate([rng.uniform(-745.0, 710.0, 40_000), rng.normal(0.0, 1.0, 40_000)])
-    assert np.array_equal(_vector(z).view(np.int64), _scalar(z).view(np.int64))
 
 
 def test_special_values():
     z = np.array([0.0, -0.0, 1.0, -750.0, -np.inf, np.inf, np.nan, 710.0, EXP_MIN_ARG, 1e-300])
     z = np.concatenate([z, np.zeros(2)])  # whole vectors of four
     expected = [1.0, 1.0, math.e, 0.0, 0.0, np.inf, np.nan, np.inf, math.exp(EXP_MIN_ARG), 1.0]
-    for out in (_scalar(z), _vector(z)):
-        np.testing.assert_allclose(out[:10], expected, rtol=2.5e-16)  # 1 ulp at e
+    np.testing.assert_allclose(_vector(z)[:10], expected, rtol=2.5e-16)  # 1 ulp at e
 
 
 def test_weigh4_equals_weigh_lane_by_lane():
