@@ -264,13 +264,6 @@ def _levelled_state(X, p_list, pix, levelling, r0, f0, given):
     return r0, f0
 
 
-def _body_model(body):
-    """The body model of ``body=`` (None: the rigid mass)."""
-    from seatmoo.body import resolve_body
-
-    return resolve_body(body)
-
-
 def _summary_table(X, sum_sq, r_min, r_max, status, n_sub, n_used, base_rms, rec, pix):
     """The table of :func:`simulate_batch` from the kernel's per-row sums and extremes."""
     ok = status == _kernel.STATUS_OK
@@ -456,7 +449,9 @@ def simulate_batch(
     """
     check_method(method)
     extras = _extra_names(objectives, body)
-    model = _body_model(body)
+    from seatmoo.body import resolve_body
+
+    model = resolve_body(body)  # None: the rigid mass
     streamed = [n for n in extras if model is None or n not in BODY_COLUMNS]
     if streamed and method != "fast":
         raise ValueError(
