@@ -1,7 +1,7 @@
-"""Drivers of the body kernel (not compiled): a batch's per-row sums and one history.
+"""Drivers of the batch integrator with the child's body: a batch's sums and one history.
 
 :func:`summaries` runs the rows of a :func:`seatmoo.simulation.simulate_batch` call that
-carry a body model, by the compiled kernel of :mod:`seatmoo._body_kernel` (one body mode)
+carry a body model, by the compiled kernel of :mod:`seatmoo._kernel` (one body mode)
 or by the reference solver of :mod:`seatmoo.reference`; :func:`history` integrates one
 design and keeps its time histories. Both start every row at rest at its ``r0`` with its
 constant force ``f0`` on the pan and the body modes at their static sag (``u = 0``, see
@@ -12,8 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from seatmoo._body_kernel import run_batch_body
-from seatmoo._kernel import base_interpolant, filter_points, resampled, step_plan
+from seatmoo._kernel import base_interpolant, filter_points, resampled, run_batch, step_plan
 
 __all__ = ["summaries", "history"]
 
@@ -97,7 +96,7 @@ def summaries(method, X, records, p_list, rec, pix, r0, f0, weighting, i_start, 
     def chunk(s):
         rows = len(range(n)[s])
         ex, eb = (np.zeros((rows, width)) if p in streams else None for p in ("pan", "body"))
-        res = run_batch_body(
+        res = run_batch(
             C, rec[s], h, L, Q, X[s], P[s], Bd[s], r0[s], f0[s], sos, i_start,
             np.empty((0, 0)), band, ex, eb,
         )  # fmt: skip
@@ -147,7 +146,7 @@ def history(method, x, excitation, params, model, weighting, r0=0.0, f0=0.0):
     _one_mode(model)
     C = base_interpolant(excitation.acceleration)
     out = np.zeros((4, C.shape[0]))
-    status = run_batch_body(
+    status = run_batch(
         C[None],
         np.zeros(1, dtype=np.int64),
         1.0 / excitation.fs,

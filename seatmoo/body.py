@@ -25,9 +25,11 @@ force on the pan and ``m_r = m_shell + m_0`` the rigid mass::
     r''   = a_pan - a_base
     u_j'' = -(omega_j^2 u_j + 2 zeta_j omega_j u_j') - a_pan
 
-The scalar functions :func:`mode_force_eval`, :func:`mode_acceleration_eval` and
-:func:`pan_acceleration_eval` are these lines, compiled by numba; the reference solver
-(:func:`seatmoo.reference.reference_body_history`) and the batch kernel call them.
+The scalar functions :func:`mode_force_eval`, :func:`mode_acceleration_eval`,
+:func:`pan_acceleration_eval` and :func:`body_acceleration_eval` (the body's absolute
+acceleration ``-(omega_j^2 u_j + 2 zeta_j omega_j u_j')``) are these lines, compiled by
+numba; the reference solver (:func:`seatmoo.reference.reference_body_history`) and the
+batch kernel call them.
 Written with ``omega_j^2`` and ``2 zeta_j omega_j`` rather than ``k_j / m_j``, the
 equations stay regular as a mode's mass tends to zero: the mode then no longer acts on the
 pan and the model tends to the rigid one. With gravity, ``u_j`` is measured from the
@@ -587,12 +589,24 @@ def mode_force_eval(u, w, m_j, w2_j, d_j):
 
 
 @njit(cache=True, nogil=True)
+def body_acceleration_eval(u, w, w2_j, d_j):
+    """Absolute acceleration of body mode ``j`` [m/s^2]: ``-(omega_j^2 u + 2 zeta_j omega_j w)``.
+
+    The mode's spring and damper force on its mass, per unit of that mass; ``u``, ``w``
+    relative to the pan [m], [m/s], ``w2_j = omega_j^2`` [1/s^2], ``d_j = 2 zeta_j
+    omega_j`` [1/s].
+    """
+    return -(w2_j * u + d_j * w)
+
+
+@njit(cache=True, nogil=True)
 def mode_acceleration_eval(u, w, w2_j, d_j, a_pan):
     """Acceleration of body mode ``j`` relative to the pan [m/s^2].
 
-    ``u'' = -(omega_j^2 u + 2 zeta_j omega_j u') - a_pan``.
+    ``u'' = -(omega_j^2 u + 2 zeta_j omega_j u') - a_pan``: the body's absolute
+    acceleration (:func:`body_acceleration_eval`) less the pan's.
     """
-    return -(w2_j * u + d_j * w) - a_pan
+    return body_acceleration_eval(u, w, w2_j, d_j) - a_pan
 
 
 @njit(cache=True, nogil=True)

@@ -203,7 +203,7 @@ def simulate_history(
 
         r, v, acc, status = reference_history(x, excitation, params, r0=r0[0], f0=f0[0])
     else:
-        r, v, acc = (np.zeros(a.shape[0]) for _ in range(3))
+        out = np.zeros((3, a.shape[0]))
         sos = np.ascontiguousarray(iso2631.weighting_sos(weighting, excitation.fs))
         status = _kernel.run_batch(
             _kernel.base_interpolant(a)[None, :, :],
@@ -213,16 +213,17 @@ def simulate_history(
             1,
             X,
             params.as_array()[None, :],
+            None,  # the rigid mass
             r0,
             f0,
             sos,
             0,
-            r,
-            v,
-            acc,
+            out,
             np.empty((0, 6)),
             None,
+            None,
         )[3][0]
+        r, v, acc = out
     if status != _kernel.STATUS_OK:
         # a failed run's samples past the failure are not a trajectory: no numbers
         r, v, acc = (np.full(a.shape[0], np.nan) for _ in range(3))

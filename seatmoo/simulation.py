@@ -166,12 +166,11 @@ def _streamed_values(extras, extra, X, P, r_min, r_max, C, rec, fs, L, Q, n_used
 
 
 def _fast_chunk(C, rec, h, L, Q, X, P, r0, f0, sos, i_start, band, width):
-    empty = np.empty(0)
     extra = np.zeros((X.shape[0], width)) if width else None
     out = _kernel.run_batch(
-        C, rec, h, L, Q, X, P, r0, f0, sos, i_start, empty, empty, empty, band, extra
+        C, rec, h, L, Q, X, P, None, r0, f0, sos, i_start, np.empty((0, 0)), band, extra, None
     )
-    return (*out, np.zeros((X.shape[0], 0)) if extra is None else extra)
+    return (*out[:5], np.zeros((X.shape[0], 0)) if extra is None else extra)
 
 
 def _chunks(n, n_jobs, chunk_size):
@@ -283,7 +282,7 @@ def _summary_table(X, sum_sq, r_min, r_max, status, n_sub, n_used, base_rms, rec
 
 
 def _body_table(X, records, p_list, rec, pix, r0, f0, weighting, i_start, model, base_rms, **kw):
-    """Rows carrying a body model: the table with BODY_COLUMNS (see seatmoo._body_kernel)."""
+    """Rows carrying a body model: the table with BODY_COLUMNS (see seatmoo._kernel)."""
     from seatmoo import _body_batch as body_batch
 
     for p in p_list:

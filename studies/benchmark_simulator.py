@@ -198,13 +198,13 @@ def truth_simulate(X, record, params, n_jobs=-1, chunk=16):
     P = np.repeat(params.as_array()[None, :], n, axis=0)
     C = _kernel.base_interpolant(record.acceleration)[None]
     sos = iso2631.weighting_sos("Wk", record.fs)
-    zero, rec, empty = np.zeros(n), np.zeros(n, dtype=np.int64), np.empty(0)
+    zero, rec = np.zeros(n), np.zeros(n, dtype=np.int64)
 
     def run(s):
         return _kernel.run_batch(
-            C, rec[s], 1.0 / record.fs, 1, 1, X[s], P[s], zero[s], zero[s], sos, 0, empty,
-            empty, empty, np.empty((0, 6)), None,
-        )  # fmt: skip
+            C, rec[s], 1.0 / record.fs, 1, 1, X[s], P[s], None, zero[s], zero[s], sos, 0,
+            np.empty((0, 0)), np.empty((0, 6)), None, None,
+        )[:5]  # fmt: skip
 
     parts = Parallel(n_jobs=n_jobs, prefer="threads")(
         delayed(run)(slice(i, i + chunk)) for i in range(0, n, chunk)
