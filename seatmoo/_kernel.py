@@ -39,7 +39,7 @@ grouped.
 
 The pan acceleration is fed to the weighting filter at the step ends (:func:`weigh4`,
 the four lanes at once) and at the filter points inside a step of a slow record
-(:func:`weigh`, lane by lane; :func:`accumulate` feeds one design's point). The
+(:func:`weigh`, lane by lane, by :func:`seatmoo._streams.feed_row`). The
 objectives beyond SEAT and RS (VDV, MTVV, peak, 4-10 Hz band r.m.s., end-stop contact)
 are streamed from each weighted point by :func:`stream_extra` and :func:`stroke_point`
 into a per-design state (:func:`extra_state`: a few scalars, the band filter's states
@@ -93,7 +93,6 @@ from seatmoo._streams import (
     X_STROKE_POINTS,
     X_SUM4,
     X_WINDOW_MAX,
-    accumulate,
     extra_state,
     feed_row,
     stream_extra,
@@ -105,7 +104,7 @@ from seatmoo.body import body_acceleration_eval
 from seatmoo.forces import design_coefficients
 from seatmoo.parameters import PARAMETER_INDEX
 
-# The pieces the drivers, the reference solver and the tests read through this module.
+# What the drivers, the reference solver, the studies and the tests use of the kernel.
 __all__ = [
     "CHECK_EVERY",
     "GROUP",
@@ -127,7 +126,6 @@ __all__ = [
     "X_STROKE_POINTS",
     "X_SUM4",
     "X_WINDOW_MAX",
-    "accumulate",
     "base_acceleration",
     "base_interpolant",
     "extra_state",
@@ -220,7 +218,9 @@ def _interval_substeps(acc_rel, h, r, v, g1, g2, v_coul, n_zone, n_out):
     n_k = n_out
     sweep = acc_rel * h  # predicted |dv| over the step
     if abs(v) - sweep < FRICTION_ZONE * v_coul:
-        n_k = max(n_zone, min(N_SUB_MAX, int(math.ceil(sweep / (SWEEP_FRACTION * v_coul)))))
+        ratio = sweep / (SWEEP_FRACTION * v_coul)
+        # a run that blew up (inf, NaN) takes the most substeps until its check stops it
+        n_k = max(n_zone, int(math.ceil(ratio)) if ratio < N_SUB_MAX else N_SUB_MAX)
     reach = 1.5 * (abs(v) * h + 0.5 * acc_rel * h * h)  # predicted |dr|, with margin
     if abs(abs(r) - g1) < reach or abs(abs(r) - g2) < reach:
         n_k = max(n_k, N_KINK)
@@ -280,7 +280,8 @@ def _advance(
     mid_col = 0 if L % 2 == 0 else MIDPOINT
     H = L * h
     dt_n = (H / n_out[0], H / n_out[1], H / n_out[2], H / n_out[3])  # without refinement
-    record = out.shape[1] == C0.shape[0]
+    # the histories of lane 0: r, v, the pan's acceleration (and the body's)
+    record = out.shape[1] == C0.shape[0] and out.shape[0] >= (3 if B is None else 4)
     Z1, Z2, Zb1, Zb2 = Z[0], Z[1], Z[2], Z[3]
     s_pan, s_body = sums[0], sums[1]
     r = (lanes[0, 0], lanes[1, 0], lanes[2, 0], lanes[3, 0])
@@ -466,7 +467,9 @@ def run_group(
     (``f0 = 0`` and ``r0 = 0``: the seat levelled for its load, the model of the paper);
     these are 4-tuples. ``body`` is None for the rigid mass, or the lanes' rows ``(m_r,
     m_1, omega_1^2, 2 zeta_1 omega_1)`` of one body mode (:mod:`seatmoo.body`; ``m`` is
-    then ``m_r``), whose state ``(u, w)`` starts at rest at the mode's static sag. A step
+    then ``m_r``, and the mode's force joins: ``m_r r'' = -m_r a_base - F - f0 + m_1
+    (omega_1^2 u + 2 zeta_1 omega_1 u')``), whose state ``(u, w)`` starts at rest at the
+    mode's static sag. A step
     spans ``L`` samples (the last one what remains of the record) and feeds the
     weighting filter ``Q`` times (``Q > 1`` needs ``L = 1``: substep counts are then
     multiples of ``Q`` and the filter is fed at every ``n/Q``-th substep end); ``sos`` is
@@ -647,6 +650,8 @@ def run_batch(C, rec, h, L, Q, X, P, Bd, r0, f0, sos, i_start, out, band, extra,
     which does no work beyond SEAT and RS).
     """
     N = X.shape[0]
+    if Bd is None and extra_b is not None:
+        raise ValueError("extra_b streams the body's objectives: it needs the body modes Bd")
     coefs = [design_coefficients(X[i, 0], X[i, 1], X[i, 2], X[i, 3], P[i]) for i in range(N)]
     if Bd is None:
         mass = P[:, _M].copy()

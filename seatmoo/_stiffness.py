@@ -30,8 +30,9 @@ at stick-slip instants by up to 3.2 % of its range from the reference (with the 
 
       C~ = [[(s_v + c_1)/m_r, -c_1/sqrt(m_r m_1)], [., c_1/m_1]],   K~ likewise with s_r, k_1,
 
-  which for ``m_1 = 0`` give the larger of the rigid mass's bound and the mode's own
-  (:func:`coupled_eigenvalue_bound`).
+  which for ``m_1 = 0`` give ``max(s_v/m_r, 2 zeta_1 omega_1) + sqrt(max(s_r/m_r,
+  omega_1^2))``: at least the larger of the rigid mass's bound and the mode's own, at most
+  their sum (:func:`coupled_eigenvalue_bound`).
   The body mode's own eigenvalue (``|lambda| ~ 2 pi 7 Hz``) and the lighter mass the
   suspension acts on (``m_r``, not ``m``) both enter it. Its substep counts come in two
   (:func:`required_substeps_body`): one for steps that may reach the friction's sharp

@@ -114,25 +114,14 @@ def stream_extra(x, seat_acc, count, ex, band):
 
 
 @njit(cache=True, nogil=True, inline="always")
-def accumulate(seat_acc, z1, z2, sos, sum_sq, count, ex, band):
-    """Feed one seat-acceleration sample [m/s^2] to the accumulated objectives.
-
-    The filter states always advance; the weighted sample's square is added only when
-    ``count`` (after the warmup). ``ex`` is the design's streamed-objective state
-    (:func:`stream_extra`), or None: only SEAT, no extra work, the branch pruned at
-    compile time. Returns the new sum of squares.
-    """
-    x = weigh(seat_acc, z1, z2, sos)
-    if count:
-        sum_sq += x * x
-    if ex is not None:  # pruned at compile time when None
-        stream_extra(x, seat_acc, count, ex, band)
-    return sum_sq
-
-
-@njit(cache=True, nogil=True, inline="always")
 def feed_row(seat_acc, Z1, Z2, q, sos, sums, count, EX, band):
-    """:func:`accumulate` for lane ``q`` of a group (its states in columns ``q``)."""
+    """Feed lane ``q``'s point ``seat_acc`` [m/s^2] (its filter states in columns ``q``).
+
+    The weighting filter's states always advance; the weighted point's square is added to
+    ``sums[q]`` only when ``count`` (after the warmup); ``EX`` holds the lanes'
+    streamed-objective states (:func:`stream_extra`), or is None (the branch pruned at
+    compile time).
+    """
     x = weigh(seat_acc, Z1[:, q], Z2[:, q], sos)
     if count:
         sums[q] += x * x

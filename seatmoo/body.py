@@ -91,6 +91,7 @@ __all__ = [
     "mode_force_eval",
     "mode_acceleration_eval",
     "pan_acceleration_eval",
+    "body_acceleration_eval",
 ]
 
 #: Mass of the suspended seat shell [kg], rigid in every body model: the 4 kg of

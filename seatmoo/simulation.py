@@ -282,7 +282,7 @@ def _summary_table(X, sum_sq, r_min, r_max, status, n_sub, n_used, base_rms, rec
 
 
 def _body_table(X, records, p_list, rec, pix, r0, f0, weighting, i_start, model, base_rms, **kw):
-    """Rows carrying a body model: the table with BODY_COLUMNS (see seatmoo._kernel)."""
+    """Rows carrying a body model: the table with BODY_COLUMNS (see seatmoo._body_batch)."""
     from seatmoo import _body_batch as body_batch
 
     for p in p_list:
@@ -675,7 +675,7 @@ def simulate(
       the band pass of ``band_rms_4_10``.
 
     With a body model the seat acceleration of the first five is the seat pan's; the
-    body kernel streams them through the rigid kernel's accumulation, pan and body alike.
+    integrator streams them as for the rigid mass, pan and body alike.
     """
     if not isinstance(excitation, Excitation):
         raise TypeError(

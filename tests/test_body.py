@@ -299,10 +299,10 @@ def test_fast_body_history_matches_the_reference(harsh_record):
         assert np.max(np.abs(a - b)) < 1e-2 * np.ptp(b)
 
 
-def test_fast_body_results_do_not_depend_on_chunks_or_pairs(harsh_record, body_designs):
+def test_fast_body_results_do_not_depend_on_chunks_or_lanes(harsh_record, body_designs):
     one = simulate(body_designs, harsh_record, body="child", chunk_size=1)
     many = simulate(body_designs[::-1], harsh_record, body="child", n_jobs=2, chunk_size=3)
-    # bit for bit: every design performs the same operations whatever its partner
+    # bit for bit: every design performs the same operations whatever its neighbour lanes
     assert one.equals(many.iloc[::-1].reset_index(drop=True))
 
 
@@ -311,7 +311,8 @@ def test_fast_body_kernel_tends_to_the_rigid_kernel(harsh_record, body_designs):
     model = CHILD_GIACOMIN_2004.replace(mass_fractions=(1e-7,))
     child = simulate(body_designs, harsh_record, body=model)
     # the same integrator rules on the same trajectory, up to the mode's 1e-7 share of the
-    # mass: the two kernels' errors against the reference (<0.06 %) bound the difference
+    # mass; the substep counts differ (the coupled bound adds the mode's own eigenvalue),
+    # so the two runs' errors against the reference (<0.06 %) bound the difference
     np.testing.assert_allclose(child.seat, rigid.seat, rtol=2e-3)
     np.testing.assert_allclose(child.rs, rigid.rs, rtol=2e-3)
 
