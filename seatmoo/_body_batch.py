@@ -12,7 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from seatmoo._kernel import base_interpolant, filter_points, resampled, run_batch, step_plan
+from seatmoo._batch import run_batch
+from seatmoo._kernel import base_interpolant, filter_points, resampled, step_plan
 
 __all__ = ["summaries", "history"]
 

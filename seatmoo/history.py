@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from seatmoo import _kernel, iso2631
+from seatmoo import _batch, _kernel, iso2631
 from seatmoo._inputs import check_inputs, check_method
 from seatmoo.design import DesignSpace
 from seatmoo.excitation import Excitation
@@ -205,7 +205,7 @@ def simulate_history(
     else:
         out = np.zeros((3, a.shape[0]))
         sos = np.ascontiguousarray(iso2631.weighting_sos(weighting, excitation.fs))
-        status = _kernel.run_batch(
+        status = _batch.run_batch(
             _kernel.base_interpolant(a)[None, :, :],
             np.zeros(1, dtype=np.int64),
             1.0 / excitation.fs,

@@ -29,7 +29,7 @@ import math
 import numpy as np
 import pandas as pd
 
-from seatmoo import _kernel, iso2631
+from seatmoo import _batch, _kernel, iso2631
 from seatmoo._inputs import check_inputs, check_method
 from seatmoo.design import VARIABLES, DesignSpace
 from seatmoo.excitation import Excitation
@@ -167,7 +167,7 @@ def _streamed_values(extras, extra, X, P, r_min, r_max, C, rec, fs, L, Q, n_used
 
 def _fast_chunk(C, rec, h, L, Q, X, P, r0, f0, sos, i_start, band, width):
     extra = np.zeros((X.shape[0], width)) if width else None
-    out = _kernel.run_batch(
+    out = _batch.run_batch(
         C, rec, h, L, Q, X, P, None, r0, f0, sos, i_start, np.empty((0, 0)), band, extra, None
     )
     return (*out[:5], np.zeros((X.shape[0], 0)) if extra is None else extra)

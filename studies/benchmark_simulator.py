@@ -52,7 +52,7 @@ from joblib import Parallel, delayed
 from scipy.integrate import solve_ivp
 
 import seatmoo
-from seatmoo import _kernel, forces, iso2631
+from seatmoo import _batch, _kernel, forces, iso2631
 from seatmoo.design import DesignSpace
 from seatmoo.excitation import band_limited_noise
 from seatmoo.presets import (
@@ -201,7 +201,7 @@ def truth_simulate(X, record, params, n_jobs=-1, chunk=16):
     zero, rec = np.zeros(n), np.zeros(n, dtype=np.int64)
 
     def run(s):
-        return _kernel.run_batch(
+        return _batch.run_batch(
             C, rec[s], 1.0 / record.fs, 1, 1, X[s], P[s], None, zero[s], zero[s], sos, 0,
             np.empty((0, 0)), np.empty((0, 6)), None, None,
         )[:5]  # fmt: skip
