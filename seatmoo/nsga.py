@@ -4,6 +4,11 @@
 :class:`seatmoo.problem.SeatSuspensionProblem` and returns an :class:`NSGA2Result`: the
 final non-dominated front, every evaluated design and the population of every generation,
 as DataFrames, with a configuration record from which the run can be repeated.
+
+The tables carry the objectives the problem minimises, named as in
+:data:`seatmoo.metrics.OBJECTIVES` and in the problem's order: SEAT and RS by default
+(:data:`RECORD_COLUMNS`), any others of the registry when the problem names them
+(:func:`record_columns`).
 """
 
 from __future__ import annotations
@@ -14,49 +19,82 @@ from pymoo.core.callback import Callback
 
 from seatmoo._helpers import json_copy, package_version
 from seatmoo.design import VARIABLES
-from seatmoo.problem import FAILED_RS, FAILED_SEAT, SeatSuspensionProblem
+from seatmoo.problem import DEFAULT_OBJECTIVES, FAILED_VALUES, SeatSuspensionProblem
 from seatmoo.results import RunResult, non_dominated, register_result_kind
 
-__all__ = ["NSGA2Result", "run_nsga2", "nsga2_config", "RECORD_COLUMNS"]
+__all__ = ["NSGA2Result", "run_nsga2", "nsga2_config", "record_columns", "RECORD_COLUMNS"]
 
-#: Columns of :attr:`NSGA2Result.history` and :attr:`NSGA2Result.evaluated`.
-RECORD_COLUMNS = ("generation", *VARIABLES, "seat", "rs", "feasible")
+#: Columns of :attr:`NSGA2Result.history` and :attr:`NSGA2Result.evaluated` of a run on
+#: the default objectives, SEAT and RS (:func:`record_columns` for others).
+RECORD_COLUMNS = ("generation", *VARIABLES, *DEFAULT_OBJECTIVES, "feasible")
 
 
-def _records(population, generation: int) -> pd.DataFrame:
+def record_columns(objectives=DEFAULT_OBJECTIVES) -> tuple[str, ...]:
+    """Columns of the history and evaluated tables of a run on ``objectives``.
+
+    Parameters
+    ----------
+    objectives : sequence of str, default ("seat", "rs")
+        The problem's objectives (names of :data:`seatmoo.metrics.OBJECTIVES`), in order.
+
+    Returns
+    -------
+    tuple of str
+        ``("generation", "d_s", "delta", "d_o", "F_c", *objectives, "feasible")``;
+        :data:`RECORD_COLUMNS` for the default objectives.
+    """
+    from seatmoo.metrics import check_objectives
+
+    return ("generation", *VARIABLES, *check_objectives(objectives), "feasible")
+
+
+def _records(population, generation: int, objectives) -> pd.DataFrame:
     """Table of a pymoo population; failed designs get NaN objectives.
 
-    A failed design is recognised by the problem's penalty objectives, which no simulated
-    design can reach (an RS of 1 m is beyond the kernel's physical bound), so the rule
-    holds whatever constraints the problem has.
+    A failed design is recognised by the problem's penalty objectives
+    (:data:`seatmoo.problem.FAILED_VALUES`, every one beyond what a simulated design can
+    reach: an RS of 1 m is beyond the kernel's physical bound), so the rule holds
+    whatever constraints the problem has.
     """
     X, F = population.get("X", "F")
-    F = np.asarray(F, dtype=np.float64)
+    F = np.asarray(F, dtype=np.float64).reshape(len(population), len(objectives))
     feasible = np.asarray(population.get("feas"), dtype=bool).ravel()
-    failed = (F[:, 0] == FAILED_SEAT) & (F[:, 1] == FAILED_RS)
+    penalty = np.array([FAILED_VALUES[name] for name in objectives], dtype=np.float64)
+    failed = (F == penalty).all(axis=1)
     F = np.where(failed[:, None], np.nan, F)
     table = pd.DataFrame(np.asarray(X, dtype=np.float64), columns=list(VARIABLES))
     table.insert(0, "generation", generation)
-    table["seat"] = F[:, 0]
-    table["rs"] = F[:, 1]
+    for j, name in enumerate(objectives):
+        table[name] = F[:, j]
     table["feasible"] = feasible
     return table
+
+
+def _axis(name: str) -> tuple[float, str]:
+    """Scale and axis label of an objective: its registry unit, lengths in mm."""
+    from seatmoo.metrics import OBJECTIVES
+
+    unit = OBJECTIVES[name].unit
+    if unit == "m":
+        return 1e3, f"{name.upper() if name == 'rs' else name} [mm]"
+    return 1.0, f"{name.upper() if name == 'seat' else name} [{unit}]"
 
 
 class _Recorder(Callback):
     """Collects the population and the newly evaluated designs after every generation."""
 
-    def __init__(self, bar=None):
+    def __init__(self, objectives, bar=None):
         super().__init__()
+        self.objectives = tuple(objectives)
         self.history = []
         self.evaluated = []
         self.bar = bar
 
     def notify(self, algorithm):
         generation = int(algorithm.n_gen)
-        self.history.append(_records(algorithm.pop, generation))
+        self.history.append(_records(algorithm.pop, generation, self.objectives))
         if algorithm.off is not None and len(algorithm.off) > 0:
-            self.evaluated.append(_records(algorithm.off, generation))
+            self.evaluated.append(_records(algorithm.off, generation, self.objectives))
         if self.bar is not None:
             self.bar.update(1)
 
@@ -67,23 +105,27 @@ class NSGA2Result(RunResult):
 
     A :class:`seatmoo.results.RunResult` of kind ``"nsga2"``: :meth:`to_pandas` is every
     evaluated design, :meth:`front` the final front; stored as the tables ``designs``
-    (:attr:`evaluated`), ``front`` and ``history``.
+    (:attr:`evaluated`), ``front`` and ``history``. The objective columns are those of
+    :attr:`objectives` (``config["objectives"]``; SEAT and RS when the configuration
+    names none, as in runs stored before other objectives could be recorded).
 
     Parameters
     ----------
     front : pandas.DataFrame
-        Final non-dominated feasible designs, ascending RS: the four design columns (SI),
-        ``seat`` [-] and ``rs`` [m].
+        Final non-dominated feasible designs, ascending in the last objective (RS by
+        default): the four design columns (SI) and the objective columns (``seat`` [-]
+        and ``rs`` [m] by default; units of :data:`seatmoo.metrics.OBJECTIVES`).
     evaluated : pandas.DataFrame
-        Every evaluated design, columns :data:`RECORD_COLUMNS` (``generation`` in which
-        it was evaluated, from 1); a failed design has NaN ``seat`` and ``rs``.
+        Every evaluated design, columns :func:`record_columns` of the objectives
+        (:data:`RECORD_COLUMNS` by default; ``generation`` in which it was evaluated,
+        from 1); a failed design has NaN objectives.
     history : pandas.DataFrame
-        The population after every generation, columns :data:`RECORD_COLUMNS`.
+        The population after every generation, columns as ``evaluated``.
     config : dict
         JSON-serialisable record: ``{"kind": "nsga2", "algorithm": "NSGA2", "pop_size",
         "n_gen", "seed", "params", "excitation", "space", "weighting", "max_stroke",
-        "warmup", "seatmoo_version"}``. A result store rebuilds the result from
-        ``(front, evaluated, history, config)`` alone.
+        "warmup", "objectives", "seatmoo_version", ...}``. A result store rebuilds the
+        result from ``(front, evaluated, history, config)`` alone.
 
     Attributes
     ----------
@@ -93,6 +135,11 @@ class NSGA2Result(RunResult):
         The population after every generation.
     config : dict
         The run's configuration record.
+
+    Raises
+    ------
+    ValueError
+        If a table lacks a column of the objectives of ``config``.
     """
 
     kind = "nsga2"
@@ -121,10 +168,22 @@ class NSGA2Result(RunResult):
         for name, table in (("front", front), ("evaluated", evaluated), ("history", history)):
             if not isinstance(table, pd.DataFrame):
                 raise TypeError(f"{name} must be a pandas DataFrame, got {type(table).__name__}")
+        self.config = json_copy(config, "config")
+        names = list(self.objectives)
+        for name, table in (("front", front), ("evaluated", evaluated), ("history", history)):
+            missing = [c for c in (*VARIABLES, *names) if c not in table.columns]
+            if missing:
+                raise ValueError(
+                    f"{name} lacks the columns {missing} (the run's objectives are {names})"
+                )
         self._front = front
         self.evaluated = evaluated
         self.history = history
-        self.config = json_copy(config, "config")
+
+    @property
+    def objectives(self) -> tuple[str, ...]:
+        """The objectives the run minimised, in order (``config["objectives"]``)."""
+        return tuple(self.config.get("objectives", DEFAULT_OBJECTIVES))
 
     def __repr__(self):
         return (
@@ -140,10 +199,13 @@ class NSGA2Result(RunResult):
     def front(self) -> pd.DataFrame:
         """A copy of the final front: the non-dominated feasible designs of the last population.
 
+        Non-dominated in all of :attr:`objectives`.
+
         Returns
         -------
         pandas.DataFrame
-            Ascending RS: the four design columns (SI), ``seat`` [-] and ``rs`` [m].
+            Ascending in the last objective (RS by default): the four design columns
+            (SI) and the objective columns (``seat`` [-] and ``rs`` [m] by default).
         """
         return self._front.copy()
 
@@ -170,15 +232,19 @@ class NSGA2Result(RunResult):
         )
 
     def plot(self, ax=None, reference: pd.DataFrame | None = None, reference_label="grid front"):
-        """Final front over all evaluated designs in the SEAT-RS plane (RS in mm).
+        """Final front over all evaluated designs in the plane of two objectives.
+
+        The SEAT-RS plane (RS in mm on the abscissa) when SEAT and RS are among
+        :attr:`objectives`, else the last objective against the first. With more than two
+        objectives the plot is a projection of the front, and its title says so.
 
         Parameters
         ----------
         ax : matplotlib.axes.Axes, optional
             Axes to draw into; a new figure if omitted.
         reference : pandas.DataFrame, optional
-            A front to compare with (``seat`` and ``rs`` columns), e.g.
-            :meth:`seatmoo.grid.GridResult.front`.
+            A front to compare with, with the two plotted objective columns (``seat``
+            and ``rs`` by default), e.g. :meth:`seatmoo.grid.GridResult.front`.
         reference_label : str, default "grid front"
             Legend label of ``reference``.
 
@@ -186,25 +252,43 @@ class NSGA2Result(RunResult):
         -------
         matplotlib.figure.Figure
             The figure of ``ax`` (``fig.axes[0]`` when it was created here).
+
+        Raises
+        ------
+        ValueError
+            If the run has a single objective, or ``reference`` lacks a plotted column.
         """
+        names = self.objectives
+        if len(names) < 2:
+            raise ValueError(f"the plot needs two objectives; the run minimised {list(names)}")
+        x, y = ("rs", "seat") if {"seat", "rs"} <= set(names) else (names[-1], names[0])
+        if reference is not None and not {x, y} <= set(reference.columns):
+            raise ValueError(
+                f"reference must have the columns {x!r} and {y!r} (the plotted objectives "
+                f"of this run, which minimised {list(names)})"
+            )
         if ax is None:
             import matplotlib.pyplot as plt
 
             _, ax = plt.subplots(figsize=(7.0, 5.0), layout="constrained")
+        (sx, x_label), (sy, y_label) = _axis(x), _axis(y)
         ev = self.evaluated[self.evaluated["feasible"].astype(bool)]
-        ax.scatter(ev["rs"] * 1e3, ev["seat"], s=4, color="0.7", lw=0, label="evaluated")
+        ax.scatter(ev[x] * sx, ev[y] * sy, s=4, color="0.7", lw=0, label="evaluated")
         if reference is not None:
-            ref = reference.sort_values("rs")
-            ax.plot(ref["rs"] * 1e3, ref["seat"], "-", color="k", lw=1.0, label=reference_label)
+            ref = reference.sort_values(x)
+            ax.plot(ref[x] * sx, ref[y] * sy, "-", color="k", lw=1.0, label=reference_label)
         ax.plot(
-            self._front["rs"] * 1e3,
-            self._front["seat"],
+            self._front[x] * sx,
+            self._front[y] * sy,
             "o",
             ms=4,
             color="C1",
             label=f"NSGA-II front (seed {self.config.get('seed')})",
         )
-        ax.set(xlabel="RS [mm]", ylabel="SEAT [-]", title="NSGA-II")
+        title = "NSGA-II"
+        if len(names) > 2:
+            title += f" (front over {', '.join(names)}, projected)"
+        ax.set(xlabel=x_label, ylabel=y_label, title=title)
         ax.grid(True, alpha=0.3)
         ax.legend()
         return ax.figure
@@ -254,7 +338,10 @@ def run_nsga2(
     ----------
     problem : SeatSuspensionProblem, optional
         The problem; if omitted, ``SeatSuspensionProblem(**problem_kwargs)`` (the paper
-        preset unless the keywords say otherwise).
+        preset unless the keywords say otherwise). Its objectives (SEAT and RS by
+        default, any of :data:`seatmoo.metrics.OBJECTIVES` with ``objectives=``) are the
+        objective columns of the result, in their order, and the front is non-dominated
+        in all of them.
     pop_size : int, default 40
         Population size.
     n_gen : int, default 25
@@ -289,15 +376,10 @@ def run_nsga2(
         )
     if not isinstance(problem, SeatSuspensionProblem):
         raise TypeError(f"problem must be a SeatSuspensionProblem, got {type(problem).__name__}")
-    if tuple(problem.objectives) != ("seat", "rs"):
-        # the recorded generations are tables of SEAT and RS
-        raise ValueError(
-            f"run_nsga2 records SEAT and RS; the problem's objectives are "
-            f"{list(problem.objectives)} (run pymoo's minimize on the problem itself)"
-        )
+    objectives = tuple(problem.objectives)
     pop_size, n_gen, seed = int(pop_size), int(n_gen), int(seed)
     with progress_bar(n_gen, unit="gen", desc="NSGA-II", enabled=bool(progress)) as bar:
-        recorder = _Recorder(bar)
+        recorder = _Recorder(objectives, bar)
         minimize(
             problem,
             NSGA2(pop_size=pop_size),
@@ -310,6 +392,6 @@ def run_nsga2(
     history = pd.concat(recorder.history, ignore_index=True)
     evaluated = pd.concat(recorder.evaluated, ignore_index=True)
     last = history[(history["generation"] == history["generation"].max()) & history["feasible"]]
-    front = non_dominated(last)[[*VARIABLES, "seat", "rs"]].reset_index(drop=True)
+    front = non_dominated(last, objectives)[[*VARIABLES, *objectives]].reset_index(drop=True)
     config = nsga2_config(problem, pop_size=pop_size, n_gen=n_gen, seed=seed)
     return NSGA2Result(front, evaluated, history, config)
