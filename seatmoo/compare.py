@@ -8,6 +8,12 @@ objectives are minimised and used in their own units, SEAT [-] and RS [m]; the i
 are not normalised, so IGD+, GD+ and epsilon are dominated by the SEAT axis when the two
 objectives span different ranges (they do: SEAT of order 1, RS of order 0.01 m).
 
+The indicators are those of the SEAT-RS plane whatever a run minimised: a run over more
+objectives that include SEAT and RS (a grid or an NSGA-II run with ``objectives=``) takes
+part with the designs of its front that are non-dominated in SEAT and RS, and a front
+without a ``seat`` or an ``rs`` column (an NSGA-II run on other objectives) is refused
+with an error naming its objectives.
+
 Fronts are only comparable when the runs answer the same problem: :func:`compare_fronts`
 refuses runs whose record, model constants, design space, weighting, objectives or any
 other configuration key differ (:func:`seatmoo.store.identity.problem_identity`: every
@@ -71,8 +77,27 @@ def front_points(front: pd.DataFrame) -> np.ndarray:
     ----------
     front : pandas.DataFrame
         Table with ``seat`` [-] and ``rs`` [m] columns (a front or any evaluated table).
+
+    Raises
+    ------
+    ValueError
+        If ``front`` lacks the ``seat`` or the ``rs`` column.
     """
+    _check_plane(front, "the front")
     return non_dominated(ok_rows(front))[_OBJECTIVES].to_numpy(dtype=np.float64)
+
+
+def _check_plane(table: pd.DataFrame, what: str, objectives=None) -> None:
+    """Refuse a table without the SEAT and RS columns, naming what it holds."""
+    missing = [name for name in _OBJECTIVES if name not in table.columns]
+    if not missing:
+        return
+    held = "" if objectives is None else f", whose objectives are {list(objectives)}"
+    raise ValueError(
+        f"fronts are compared in SEAT and RS: {what}{held} has no column {missing} (a run "
+        "on other objectives cannot be compared; compare runs whose objectives include "
+        "seat and rs)"
+    )
 
 
 def additive_epsilon(front, reference) -> float:
@@ -128,10 +153,15 @@ def _resolve(item, store):
         result = store.load(item)
         record = store.run_record(item)
         problem = problem_identity(result.config, record.get("excitation_sha256"))
-        return item, result.kind, result.exhaustive, result.front(), problem
+        front = result.front()
+        _check_plane(front, f"run {item}", result.config.get("objectives", _OBJECTIVES))
+        return item, result.kind, result.exhaustive, front, problem
     if isinstance(item, RunResult):
         problem = problem_identity(item.config)
-        return run_id(item.config), item.kind, item.exhaustive, item.front(), problem
+        label = run_id(item.config)
+        front = item.front()
+        _check_plane(front, f"run {label}", item.config.get("objectives", _OBJECTIVES))
+        return label, item.kind, item.exhaustive, front, problem
     if isinstance(item, pd.DataFrame):
         return None, "table", False, item, None
     if isinstance(item, np.ndarray) and item.ndim == 2 and item.shape[1] == len(_OBJECTIVES):
@@ -244,7 +274,8 @@ def compare_fronts(
         values.
     ValueError
         If a run is None (e.g. ``last_run_id`` of a store that made no run yet), ``runs``
-        is empty or the reference front has no point.
+        is empty, a front has no ``seat`` or ``rs`` column (a run on other objectives)
+        or the reference front has no point.
     """
     from pymoo.indicators.gd_plus import GDPlus
     from pymoo.indicators.hv import HV
@@ -374,10 +405,19 @@ def hypervolume_history(result, ref_point=None) -> pd.DataFrame:
     pandas.DataFrame
         Columns ``generation``, ``n_points`` (front size), ``hypervolume``; ``attrs``
         holds ``"ref_point"``.
+
+    Raises
+    ------
+    ValueError
+        If the run's objectives do not include SEAT and RS (the history has no ``seat``
+        or ``rs`` column); a run over more objectives counts, in every generation, the
+        designs non-dominated in SEAT and RS.
     """
     from pymoo.indicators.hv import HV
 
     history = result.history
+    config = getattr(result, "config", {})
+    _check_plane(history, "the history", config.get("objectives", _OBJECTIVES))
     generations = sorted(history["generation"].unique())
     fronts = [front_points(history[history["generation"] == g]) for g in generations]
     if ref_point is None:

@@ -86,7 +86,12 @@ def front_table(result) -> pd.DataFrame:
             )
     missing = [c for c in (*VARIABLES, *OBJECTIVES) if c not in table.columns]
     if missing:
-        raise ValueError(f"the front lacks the columns {missing}")
+        config = {} if isinstance(result, pd.DataFrame) else getattr(result, "config", {})
+        names = config.get("objectives")
+        held = "" if names is None else f" (the run's objectives are {list(names)})"
+        raise ValueError(
+            f"designs are picked on SEAT and RS: the front lacks the columns {missing}{held}"
+        )
     if "status" in table.columns:
         table = table[table["status"] == "ok"]
     table = table.dropna(subset=list(OBJECTIVES))

@@ -219,6 +219,21 @@ def test_old_store_keeps_its_run_ids_and_is_reused(old_store, old_record, monkey
     assert len(old_store.runs()) == 2
 
 
+def test_a_default_nsga2_run_keeps_the_id_and_tables_of_seatmoo_0_1_0(old_record):
+    # a run on the default objectives (SEAT and RS, not named) and one naming them are
+    # the stored run of seatmoo 0.1.0: its id and the names and types of its tables (the
+    # numbers follow the simulator, which has changed since)
+    for options in ({}, {"objectives": ("seat", "rs")}):
+        run = run_nsga2(
+            pop_size=4, n_gen=2, seed=1, excitation=old_record, progress=False, **options
+        )
+        assert run_id(run.config) == OLD_NSGA2
+        for name, table in run.to_tables().items():
+            stored = pd.read_parquet(OLD_STORE / OLD_NSGA2 / f"{name}.parquet")
+            assert list(table.columns) == list(stored.columns), name
+            assert table.dtypes.equals(stored.dtypes), name
+
+
 # ---- neutral defaults
 
 

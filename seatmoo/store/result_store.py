@@ -666,6 +666,7 @@ class ResultStore:
         wait: bool = True,
         levelling=None,
         body="rigid",
+        objectives=("seat", "rs"),
     ):
         """NSGA-II run, reused from the store or computed and stored.
 
@@ -676,6 +677,11 @@ class ResultStore:
         excitation, params, space, weighting, max_stroke, warmup, failures, n_jobs, body
             Passed to :class:`seatmoo.problem.SeatSuspensionProblem` (paper preset by
             default); all but ``n_jobs`` are part of the run's identity.
+        objectives : sequence of str, default ("seat", "rs")
+            Objectives minimised and recorded (:data:`seatmoo.metrics.OBJECTIVES`; an
+            unknown name is refused with the known ones listed); part of the run's
+            identity (the default pair is neutral), so a stored run is reused only for
+            the same objectives in the same order.
         progress : bool, default True
             Progress over the generations (:func:`seatmoo.progress.progress`).
         recompute, backend, scheduler, wait, levelling
@@ -706,6 +712,7 @@ class ResultStore:
             failures=failures,
             levelling=levelling,
             body=body,
+            objectives=objectives,
         )
         config = nsga2_config(problem, pop_size=pop_size, n_gen=n_gen, seed=seed)
         sha = problem.excitation.fingerprint()
