@@ -31,6 +31,9 @@ examples:
   seatmoo nsga2 --seed 1 --pop-size 40 --n-gen 25
   seatmoo nsga2 --body child           the child as a body with a damped mode on the
                                        seat, not the paper's rigid mass
+  seatmoo nsga2 --body child --objectives seat,body_band_rms_4_10
+                                       NSGA-II on other objectives (names separated by
+                                       spaces or commas, as for grid)
   seatmoo runs                         list the stored runs and their ids
   seatmoo compare nsga2-... grid-...   hypervolume, IGD+, GD+, epsilon of the fronts
   seatmoo plot grid-... --out grid.png
@@ -92,6 +95,27 @@ def _add_run_options(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def _objective_names(text: str) -> list[str]:
+    """Names of one ``--objectives`` word: one name or several separated by commas."""
+    from seatmoo.metrics import OBJECTIVES
+
+    names = [name.strip() for name in text.split(",")]
+    for name in names:
+        if name not in OBJECTIVES:
+            shown = "an empty name" if not name else f"unknown objective {name!r}"
+            raise argparse.ArgumentTypeError(
+                f"{shown} in {text!r}; known objectives: {', '.join(OBJECTIVES)}"
+            )
+    return names
+
+
+def _objectives(args) -> tuple[str, ...]:
+    """The objectives of ``--objectives`` in order (SEAT and RS when not given)."""
+    if args.objectives is None:
+        return ("seat", "rs")
+    return tuple(name for word in args.objectives for name in word)
+
+
 def _add_model_options(parser: argparse.ArgumentParser, *, objectives: bool) -> None:
     """``--body`` and, where the run records them, ``--objectives`` (library registries)."""
     from seatmoo.body import BODY_NAMES
@@ -109,13 +133,14 @@ def _add_model_options(parser: argparse.ArgumentParser, *, objectives: bool) -> 
         group.add_argument(
             "--objectives",
             nargs="+",
-            choices=tuple(OBJECTIVES),
+            type=_objective_names,
             metavar="NAME",
             default=None,
             help="objectives of the study, in order, the front taken over all of them "
             f"(seatmoo.metrics.OBJECTIVES: {', '.join(OBJECTIVES)}); default seat rs, "
-            "e.g. --objectives seat rs vdv_ratio. Those of the child's body "
-            f"({', '.join(BODY_OBJECTIVES)}) need --body other than rigid",
+            "e.g. --objectives seat rs vdv_ratio or --objectives seat,rs,vdv_ratio. "
+            f"Those of the child's body ({', '.join(BODY_OBJECTIVES)}) need --body other "
+            "than rigid",
         )
 
 
@@ -152,15 +177,14 @@ def build_parser() -> argparse.ArgumentParser:
         "nsga2",
         help="NSGA-II run on the same problem",
         description="Run NSGA-II (pymoo) on the seat problem (SEAT and RS minimised over "
-        "the four design variables) and store it; a stored run of the same configuration "
-        "and seed is reused.",
+        "the four design variables, or the objectives of --objectives) and store it; a "
+        "stored run of the same configuration, objectives and seed is reused.",
     )
     nsga2.add_argument("--seed", type=int, default=1, help="seed of NSGA-II (1)")
     nsga2.add_argument("--pop-size", type=int, default=40, help="population size (40)")
     nsga2.add_argument("--n-gen", type=int, default=25, help="generations (25)")
     _add_run_options(nsga2)
-    # a stored NSGA-II run records SEAT and RS (seatmoo.nsga.run_nsga2): no --objectives
-    _add_model_options(nsga2, objectives=False)
+    _add_model_options(nsga2, objectives=True)
 
     runs = sub.add_parser(
         "runs",
@@ -216,8 +240,8 @@ def _add_robust(sub) -> None:
         "quantiles) times noise records; objectives aggregated over the scenarios. Runs are "
         "kept in the store (work in progress in <store>/.work/) and resume after an "
         "interruption. Stored robust runs record SEAT and RS (of the seat pan with --body "
-        "child, the child's masses following each scenario's); --objectives of grid has "
-        "no counterpart here.",
+        "child, the child's masses following each scenario's); --objectives of grid and "
+        "nsga2 has no counterpart here.",
     )
     robust.add_argument("kind", choices=("grid", "nsga2"), help="grid or NSGA-II")
     robust.add_argument("--group", default="R44-I", choices=sorted(GROUPS), help="seat group")
@@ -423,18 +447,24 @@ def _run(args, store) -> int:
         "wait": not args.no_wait,
         "body": args.body,
     }
-    if args.command == "grid":
-        objectives = ("seat", "rs") if args.objectives is None else tuple(args.objectives)
-        # the Problem refuses what the simulator cannot run (an objective of the child's
-        # body on the rigid mass) before the store starts a run folder
-        from seatmoo.problem import SeatSuspensionProblem
+    objectives = _objectives(args)
+    # the Problem refuses what the simulator cannot run (an objective of the child's body
+    # on the rigid mass, a repeated name) before the store starts a run folder
+    from seatmoo.problem import SeatSuspensionProblem
 
-        SeatSuspensionProblem(common["excitation"], objectives=objectives, body=args.body)
+    SeatSuspensionProblem(common["excitation"], objectives=objectives, body=args.body)
+    if args.command == "grid":
         result = store.grid(
             args.levels, chunk_size=args.chunk_size, objectives=objectives, **common
         )
     else:
-        result = store.nsga2(seed=args.seed, pop_size=args.pop_size, n_gen=args.n_gen, **common)
+        result = store.nsga2(
+            seed=args.seed,
+            pop_size=args.pop_size,
+            n_gen=args.n_gen,
+            objectives=objectives,
+            **common,
+        )
     print(
         f"{store.last_run_id}: {result.n_designs} designs evaluated, "
         f"{len(result.front())} on the front "

@@ -46,13 +46,15 @@ def test_help_shows_the_choices_of_the_registries_and_an_example(capsys):
     assert "{" + ",".join(BODY_NAMES) + "}" in text
     with pytest.raises(SystemExit):
         main(["nsga2", "--help"])
-    text = capsys.readouterr().out
-    assert "--body" in text and "--objectives" not in text  # NSGA-II runs store SEAT, RS
+    text = " ".join(capsys.readouterr().out.split())
+    assert "--body {rigid,child}" in text and "--objectives NAME [NAME ...]" in text
+    assert "--objectives seat,rs,vdv_ratio" in text
     with pytest.raises(SystemExit):
         main(["--help"])
     epilog = capsys.readouterr().out
     assert "seatmoo grid --levels 5 --objectives seat rs vdv_ratio" in epilog
     assert "seatmoo nsga2 --body child" in epilog
+    assert "seatmoo nsga2 --body child --objectives seat,body_band_rms_4_10" in epilog
 
 
 def test_default_options_keep_the_run_id(capsys, store):
@@ -176,7 +178,6 @@ def test_unsupported_combinations_are_one_line_errors(capsys, store):
     for argv in (
         [*grid, "--objectives", "comfort"],
         [*grid, "--body", "adult"],
-        ["nsga2", "--store", store, "--objectives", "seat", "rs", "vdv_ratio"],
         ["robust", "grid", "--store", store, "--objectives", "seat", "rs"],
     ):
         with pytest.raises(SystemExit) as info:
@@ -216,3 +217,71 @@ def test_robust_runs_take_the_body_model(capsys, store):
     rigid_seat = ResultStore(store).load(rigid).scenario_table["seat"].to_numpy()
     change = np.abs(stored.scenario_table["seat"].to_numpy() / rigid_seat - 1.0)
     assert np.isfinite(change).all() and change.min() > 1e-3, change
+
+
+NSGA = ["nsga2", "--pop-size", "6", "--n-gen", "2", *SHORT]
+BODY = ("seat", "body_band_rms_4_10")
+
+
+def test_nsga2_objectives_round_trip(capsys, store, tmp_path):
+    base = [*NSGA, "--store", store, "--body", "child"]
+    child = run_id(capsys, *base)
+    other = run_id(capsys, *base, "--objectives", ",".join(BODY))
+    assert other != child
+    # the same objectives, given as two words: the stored run, reused
+    assert run_id(capsys, *base, "--objectives", *BODY) == other
+    assert len(ResultStore(store).runs()) == 2
+    result = ResultStore(store).load(other)
+    assert result.config["objectives"] == list(BODY)
+    assert list(result.front().columns) == ["d_s", "delta", "d_o", "F_c", *BODY]
+    assert list(result.history.columns)[5:7] == list(BODY)
+    ok = result.history[result.history["feasible"]]
+    assert np.isfinite(ok[list(BODY)].to_numpy()).all()
+    # the body's 4-10 Hz r.m.s. [m/s^2] is the library's own, bit for bit
+    designs = ok[["d_s", "delta", "d_o", "F_c"]].to_numpy()
+    direct = seatmoo.simulate(designs, _record(result), body="child", objectives=BODY)
+    np.testing.assert_array_equal(ok["body_band_rms_4_10"], direct["body_band_rms_4_10"])
+
+    code, out, _ = run(capsys, "runs", "--store", store)
+    assert code == 0
+    header, *rows = out.splitlines()
+    assert "objectives" in header.split()
+    (line,) = [r for r in rows if r.startswith(other)]
+    assert "body_band_rms_4_10" in line
+    listed = ResultStore(store).runs().set_index("id")["objectives"]
+    assert listed[child] == ["seat", "rs"] and listed[other] == list(BODY)
+
+    image = tmp_path / "other.png"
+    assert run(capsys, "plot", other, "--store", store, "--out", str(image))[0] == 0
+    assert image.stat().st_size > 0
+    # compare and pick work on SEAT and RS: one-line errors naming the objectives
+    for argv in (("compare", other), ("pick", other)):
+        code, out, err = run(capsys, *argv, "--store", store)
+        assert code == 2 and out == "" and len(err.strip().splitlines()) == 1, argv
+        assert "SEAT and RS" in err and "'body_band_rms_4_10'" in err, err
+
+
+def _record(result):
+    from seatmoo.excitation import Excitation
+
+    return Excitation.from_spec(result.config["excitation"])
+
+
+def test_nsga2_objectives_refused(capsys, store):
+    base = [*NSGA, "--store", store]
+    for words in (["seat,comfort"], ["seat", "comfort"], ["seat,"]):
+        with pytest.raises(SystemExit) as info:
+            main([*base, "--objectives", *words])
+        assert info.value.code == 2, words
+        err = capsys.readouterr().err
+        assert "argument --objectives:" in err and "Traceback" not in err, words
+        assert "known objectives: " + ", ".join(metrics.OBJECTIVES) in err, words
+    # names of the registry the run cannot have: one line, nothing written
+    for words, text in (
+        (["seat,body_band_rms_4_10"], "need a body model"),
+        (["seat,seat"], "objectives must not repeat"),
+    ):
+        code, out, err = run(capsys, *base, "--objectives", *words)
+        assert code == 2 and out == "" and text in err and "Traceback" not in err, words
+        assert err.startswith("seatmoo: error: ") and len(err.strip().splitlines()) == 1
+    assert not Path(store).exists() or ResultStore(store).runs().empty
