@@ -285,3 +285,15 @@ def test_nsga2_objectives_refused(capsys, store):
         assert code == 2 and out == "" and text in err and "Traceback" not in err, words
         assert err.startswith("seatmoo: error: ") and len(err.strip().splitlines()) == 1
     assert not Path(store).exists() or ResultStore(store).runs().empty
+
+
+def test_objectives_as_words_or_with_commas_for_grid_and_nsga2():
+    from seatmoo.cli import _objectives, build_parser
+
+    parser = build_parser()
+    spellings = (["seat", "rs", "vdv_ratio"], ["seat,rs,vdv_ratio"], ["seat,rs", "vdv_ratio"])
+    for command in ("grid", "nsga2"):
+        for words in spellings:
+            args = parser.parse_args([command, "--objectives", *words])
+            assert _objectives(args) == ("seat", "rs", "vdv_ratio"), (command, words)
+        assert _objectives(parser.parse_args([command])) == ("seat", "rs")
