@@ -198,13 +198,18 @@ def test_grid_objectives_columns_front_and_identity(tmp_path):
         full_factorial(2, SHORT, progress=False, objectives=("vdv",))
 
 
-def test_nsga2_records_seat_and_rs_only():
+def test_nsga2_records_the_streamed_objectives_of_its_problem():
     from seatmoo.nsga import run_nsga2
     from seatmoo.problem import SeatSuspensionProblem
 
     problem = SeatSuspensionProblem(SHORT, objectives=("seat", "mtvv"))
-    with pytest.raises(ValueError, match="records SEAT and RS"):
-        run_nsga2(problem, pop_size=4, n_gen=1, progress=False)
+    result = run_nsga2(problem, pop_size=4, n_gen=1, progress=False)
+    table = result.history
+    assert list(table.columns)[5:7] == ["seat", "mtvv"] and "rs" not in table
+    # the recorded MTVV [m/s^2] is the simulator's streamed value of each design
+    designs = table[["d_s", "delta", "d_o", "F_c"]].to_numpy()
+    direct = simulate(designs, SHORT, problem.params, objectives=["mtvv"])
+    np.testing.assert_array_equal(table["mtvv"].to_numpy(), direct["mtvv"].to_numpy())
 
 
 def test_robust_problem_aggregates_the_extra_objectives_over_the_scenarios():
