@@ -17,7 +17,7 @@ from conftest import snapshot
 import seatmoo.grid
 import seatmoo.nsga
 import seatmoo.store.files
-import seatmoo.store.result_store
+import seatmoo.store.lifecycle
 from seatmoo.cli import main
 from seatmoo.excitation import Excitation, band_limited_noise
 from seatmoo.presets import paper_excitation
@@ -210,7 +210,7 @@ def test_a_refused_write_is_said_plainly(store, record, monkeypatch):
     def refuse(parent, name):
         raise PermissionError(13, "Permission denied", str(parent / f".{name}.x.tmp"))
 
-    monkeypatch.setattr(seatmoo.store.result_store, "make_temp_dir", refuse)
+    monkeypatch.setattr(seatmoo.store.lifecycle, "make_temp_dir", refuse)
     with pytest.raises(StoreNotWritableError) as info:
         store.grid(LEVELS, record, progress=False)
     assert str(store.path) in str(info.value) and ".tmp" not in str(info.value)

@@ -24,8 +24,11 @@ The package has one module per job: :mod:`seatmoo.store.identity` (run identity,
 canonical JSON, the hash, neutral defaults, what makes runs comparable),
 :mod:`seatmoo.store.files` (atomic files with the umask's modes, checked reads),
 :mod:`seatmoo.store.access` (writability, the lock of a run), :mod:`seatmoo.store.chunks`
-(the chunk files of a resumable grid), :mod:`seatmoo.store.errors` and
-:mod:`seatmoo.store.result_store` (:class:`ResultStore`); parallel execution is
+(the chunk files of a resumable grid), :mod:`seatmoo.store.lifecycle` (run folders
+chosen, started, finished, loaded and reused), :mod:`seatmoo.store.listing` (the table of
+runs), :mod:`seatmoo.store.compute` (the grid and NSGA-II runs computed into the store),
+:mod:`seatmoo.store.errors` and :mod:`seatmoo.store.result_store` (:class:`ResultStore`,
+whose methods are these modules' functions on its folder); parallel execution is
 :mod:`seatmoo.parallel`.
 
 Identity
