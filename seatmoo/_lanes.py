@@ -15,7 +15,7 @@ from numba import njit
 
 from seatmoo._exp import exp4
 from seatmoo._interpolant import base_at
-from seatmoo.body import (
+from seatmoo.body_equations import (
     body_acceleration_eval,
     mode_acceleration_eval,
     mode_force_eval,
@@ -85,8 +85,8 @@ def rigid_pan4(F, inv_m):
 def pan4(F, u, w, inv_m, B):
     """Absolute seat-pan acceleration carrying the body modes, lane by lane [m/s^2].
 
-    :func:`seatmoo.body.pan_acceleration_eval` of the suspension force ``F`` and the
-    mode's force :func:`seatmoo.body.mode_force_eval`; ``B`` holds the lanes' ``(m_1,
+    :func:`seatmoo.body_equations.pan_acceleration_eval` of the suspension force ``F`` and the
+    mode's force :func:`seatmoo.body_equations.mode_force_eval`; ``B`` holds the lanes' ``(m_1,
     omega_1^2, 2 zeta_1 omega_1)`` as three 4-tuples, ``inv_m`` their ``1 / m_r``.
     """
     m1, w2, d = B

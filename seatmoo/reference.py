@@ -19,7 +19,7 @@ from scipy.integrate import solve_ivp
 
 from seatmoo import _kernel, iso2631
 from seatmoo._kernel import base_acceleration, base_interpolant
-from seatmoo.body import mode_acceleration_eval, mode_force_eval, pan_acceleration_eval
+from seatmoo.body_equations import mode_acceleration_eval, mode_force_eval, pan_acceleration_eval
 from seatmoo.forces import design_coefficients, total_eval
 
 __all__ = [
