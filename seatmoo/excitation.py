@@ -3,7 +3,8 @@
 An :class:`Excitation` holds a uniformly sampled vertical base acceleration and the
 metadata needed to store and reproduce it. :func:`band_limited_noise` generates the
 paper's broadband random excitation (flat PSD from 0.5 Hz to 10 Hz);
-:meth:`Excitation.from_csv` and :meth:`Excitation.from_array` wrap measured records.
+:meth:`Excitation.from_csv` and :meth:`Excitation.from_array` wrap measured records (the
+CSV file is read and checked by :mod:`seatmoo.csv_record`).
 
 References
 ----------
@@ -18,14 +19,18 @@ from __future__ import annotations
 import hashlib
 import math
 from dataclasses import dataclass, field
-from fractions import Fraction
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 from scipy import signal
 
 from seatmoo._helpers import json_copy
+from seatmoo.csv_record import (
+    MAX_RESAMPLING_FACTOR,
+    RESAMPLING_RTOL,
+    TIME_TOLERANCE,
+    read_csv_record,
+)
 from seatmoo.metrics import segment_length
 
 __all__ = [
@@ -44,19 +49,6 @@ LOWEST_FREQUENCY = 0.5
 
 #: Periods of the lowest frequency a record must span: 2 periods of 0.5 Hz = 4 s.
 MIN_PERIODS = 2
-
-#: Largest deviation of a CSV time stamp from the least-squares uniform grid, as a
-#: fraction of the sample interval. 10 % accepts time stamps rounded to a few decimals
-#: (4 decimals at 1024 Hz: up to 5 %) and rejects a dropped or repeated sample, which
-#: shifts the stamps after it by a whole interval.
-TIME_TOLERANCE = 0.1
-
-#: Largest up- or down-sampling factor of :func:`scipy.signal.resample_poly`.
-MAX_RESAMPLING_FACTOR = 1000
-
-#: Largest relative error of the rational resampling ratio ``up / down``; it is also the
-#: relative error of the time scale of a resampled record.
-RESAMPLING_RTOL = 1e-4
 
 
 @dataclass(frozen=True, eq=False, repr=False)
@@ -365,25 +357,9 @@ class Excitation:
             or not uniform, both or neither of ``time_column`` and ``fs`` are given, or the
             resampling ratio has no rational approximation within the limits.
         """
-        if (time_column is None) == (fs is None):
-            raise ValueError("give exactly one of time_column and fs")
-        table = _read_table(path, [acceleration_column, time_column], read_csv_kwargs)
-        a = _numeric_column(table, acceleration_column, path)
-        if time_column is not None:
-            fs = _sampling_rate(_numeric_column(table, time_column, path), time_column)
-        metadata = {
-            "kind": "csv",
-            "path": str(path),
-            "acceleration_column": acceleration_column,
-            "time_column": time_column,
-            "source_fs": float(fs),
-            "resampling": None,
-        }
-        if resample_to is not None:
-            up, down = _resampling_factors(float(fs), float(resample_to))
-            a = signal.resample_poly(a, up, down)
-            fs = float(resample_to)
-            metadata["resampling"] = {"up": up, "down": down, "fs": fs}
+        a, fs, metadata = read_csv_record(
+            path, acceleration_column, time_column, fs, resample_to, **read_csv_kwargs
+        )
         return cls(a, fs, Path(path).stem if name is None else name, metadata)
 
 
@@ -564,86 +540,3 @@ def _integrate(a, fs, order, f_low):
     integrated = np.zeros_like(spectrum)
     integrated[keep] = spectrum[keep] / (2j * np.pi * f[keep]) ** order
     return np.fft.irfft(integrated, n)
-
-
-def _read_table(path, columns, read_csv_kwargs):
-    """Read a CSV file with pandas and check that it has rows and the given columns."""
-    try:
-        table = pd.read_csv(path, **read_csv_kwargs)
-    except pd.errors.EmptyDataError:
-        raise ValueError(f"{path} is empty") from None
-    available = [str(c) for c in table.columns]
-    for column in columns:
-        if column is not None and column not in table.columns:
-            raise ValueError(f"{path} has no column {column!r}; available columns: {available}")
-    if len(table) == 0:
-        raise ValueError(f"{path} has a header but no data rows")
-    return table
-
-
-def _numeric_column(table, column, path):
-    """Return a column as float64, or a ValueError naming the first bad data row."""
-    raw = table[column]
-    values = pd.to_numeric(raw, errors="coerce").to_numpy(dtype=np.float64)
-    bad = ~np.isfinite(values)
-    if bad.any():
-        row = int(np.argmax(bad))
-        value = raw.iloc[row]
-        what = "a missing value" if pd.isna(value) else f"the non-numeric value {value!r}"
-        raise ValueError(f"column {column!r} of {path} has {what} at data row {row}")
-    return values
-
-
-def _sampling_rate(t, column):
-    """Sampling frequency [Hz] of a strictly increasing, uniform time column [s]."""
-    if t.size < 2:
-        raise ValueError(f"time column {column!r} needs at least 2 samples")
-    steps = np.diff(t)
-    if np.any(steps <= 0.0):
-        row = int(np.argmax(steps <= 0.0)) + 1
-        raise ValueError(f"time column {column!r} is not strictly increasing at data row {row}")
-    typical = float(np.median(steps))  # the step the file mostly has
-    # Stamps within TIME_TOLERANCE of a uniform grid differ by at most twice that from
-    # the typical step; a larger difference is a gap (dropped samples) or a jump.
-    odd = np.abs(steps - typical) > 2.0 * TIME_TOLERANCE * typical
-    if odd.any():
-        i = int(np.argmax(odd))
-        what = "gap" if steps[i] > typical else "jump"
-        missing = (
-            f"; about {round(steps[i] / typical) - 1} samples are missing"
-            if steps[i] > typical
-            else ""
-        )
-        raise ValueError(
-            f"time column {column!r} is not uniformly sampled: it has a {what} between data "
-            f"rows {i} and {i + 1} (t = {t[i]:.6g} s to {t[i + 1]:.6g} s, a step of "
-            f"{steps[i]:.6g} s where the file mostly has steps of {typical:.6g} s, i.e. "
-            f"{1.0 / typical:.6g} Hz){missing}"
-        )
-    k = np.arange(t.size)
-    step, start = np.polyfit(k, t, 1)  # least-squares uniform grid t = start + k step
-    off = np.abs(t - (start + step * k))
-    if off.max() > TIME_TOLERANCE * step:
-        i = int(np.argmax(off))
-        raise ValueError(
-            f"time column {column!r} is not uniformly sampled: its steps drift; the time "
-            f"stamp of data row {i} (t = {t[i]:.6g} s) is {off[i]:.3g} s off the uniform "
-            f"grid of step {step:.6g} s (tolerance {TIME_TOLERANCE:.0%} of the step; the "
-            f"file mostly has steps of {typical:.6g} s)"
-        )
-    return 1.0 / step
-
-
-def _resampling_factors(fs_in, fs_out):
-    """Integers ``(up, down)`` with ``up / down ~= fs_out / fs_in`` for resample_poly."""
-    fs_out = _positive("resample_to", fs_out)
-    ratio = fs_out / fs_in
-    fraction = Fraction(ratio).limit_denominator(MAX_RESAMPLING_FACTOR)
-    up, down = fraction.numerator, fraction.denominator
-    if up > MAX_RESAMPLING_FACTOR or abs(up / down - ratio) > RESAMPLING_RTOL * ratio:
-        raise ValueError(
-            f"cannot resample from {fs_in:g} Hz to {fs_out:g} Hz: the ratio {ratio:.8g} has "
-            f"no approximation up/down with factors <= {MAX_RESAMPLING_FACTOR} within a "
-            f"relative error of {RESAMPLING_RTOL:g}"
-        )
-    return up, down
