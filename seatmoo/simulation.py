@@ -30,10 +30,12 @@ import numpy as np
 import pandas as pd
 
 from seatmoo import _batch, _kernel, iso2631
+from seatmoo._batch_rows import as_sequence, check_rows, levelled_state, row_index, row_values
+from seatmoo._extra_objectives import MTVV_TAU, extra_names, stream_plan, streamed_values
 from seatmoo._inputs import check_inputs, check_method
 from seatmoo.design import VARIABLES, DesignSpace
 from seatmoo.excitation import Excitation
-from seatmoo.parameters import PARAMETER_INDEX, SeatParameters
+from seatmoo.parameters import SeatParameters
 
 __all__ = [
     "simulate",
@@ -42,6 +44,7 @@ __all__ = [
     "SimulationHistory",
     "RESULT_COLUMNS",
     "BODY_COLUMNS",
+    "MTVV_TAU",
 ]
 
 #: Columns of the table returned by :func:`simulate`, in order.
@@ -82,87 +85,10 @@ def _resampled_weighted_rms(C, fs, Q, weighting, i_start):
     return float(np.sqrt(np.mean(a_w[i_start * Q :] ** 2)))
 
 
-#: Objectives the kernel streams beyond SEAT and RS (``bumper_force_max`` follows from
-#: the stroke extremes, the bumper force being monotone in ``|r|``).
-_STREAMED = (
-    "vdv_ratio",
-    "mtvv",
-    "peak_weighted",
-    "band_rms_4_10",
-    "contact_time",
-    "body_band_rms_4_10",
-)
-#: Running r.m.s. integration time of the ``"mtvv"`` objective [s] (ISO 2631-1, 6.3.1).
-MTVV_TAU = 1.0
-
-
-def _extra_names(objectives, body=None):
-    """Validated objective names beyond the table's ``seat`` and ``rs``, in order (those
-    of the child's body refused for the rigid load if ``body`` is given)."""
-    if objectives is None:
-        return ()
-    from seatmoo.metrics import check_objectives
-
-    names = check_objectives(objectives, body=body)
-    return tuple(n for n in names if n not in ("seat", "rs"))
-
-
 def _added_columns(extras, model):
     """Columns a body model and the extra objectives add after ``params_index``."""
     body = BODY_COLUMNS if model is not None else ()
     return (*body, *(n for n in extras if n not in body))
-
-
-def _stream_plan(extras, f_filter, n_samples, L, Q, i_start):
-    """Band-pass sections and state width of the streamed objectives (width 0: none)."""
-    if not set(extras) & set(_STREAMED):
-        return np.empty((0, 6)), 0
-    from seatmoo.metrics import band_sos
-
-    band = np.ascontiguousarray(band_sos(f_filter))
-    window = 1
-    if "mtvv" in extras:
-        window = int(round(MTVV_TAU * f_filter))
-        if window > _kernel.filter_points(n_samples, L, Q, i_start):
-            raise ValueError(
-                f"the mtvv objective needs {MTVV_TAU:g} s of record after the warmup "
-                f"(its running r.m.s. window)"
-            )
-    return band, _kernel.extra_state(band.shape[0], window)
-
-
-def _streamed_values(extras, extra, X, P, r_min, r_max, C, rec, fs, L, Q, n_used, i_start, w):
-    """Objective values from the kernel's streamed states, per row."""
-    from seatmoo import forces
-
-    f_filter = fs * Q / L
-    out = {}
-    if "vdv_ratio" in extras:
-        base_vdv = []
-        for c in C:  # the base weighted at the rate it is sampled (Q points per sample)
-            a_w = iso2631.weighted(_kernel.resampled(c, Q), fs * Q, w)[i_start * Q :]
-            base_vdv.append(iso2631.vdv(a_w, fs * Q))
-        seat_vdv = (extra[:, _kernel.X_SUM4] / f_filter) ** 0.25  # ISO 2631-1, 6.3.2
-        out["vdv_ratio"] = seat_vdv / np.array(base_vdv)[rec]
-    if "mtvv" in extras:
-        window = int(round(MTVV_TAU * f_filter))
-        out["mtvv"] = np.sqrt(np.maximum(extra[:, _kernel.X_WINDOW_MAX], 0.0) / window)
-    if "peak_weighted" in extras:
-        out["peak_weighted"] = extra[:, _kernel.X_PEAK].copy()
-    if "band_rms_4_10" in extras:
-        out["band_rms_4_10"] = np.sqrt(extra[:, _kernel.X_BAND_SQ] / n_used)
-    if "contact_time" in extras:
-        out["contact_time"] = extra[:, _kernel.X_CONTACT] / extra[:, _kernel.X_STROKE_POINTS]
-    if "bumper_force_max" in extras:
-        f = np.full(X.shape[0], np.nan)
-        for i in np.flatnonzero(np.isfinite(r_min) & np.isfinite(r_max)):
-            c = forces.design_coefficients(*X[i], P[i])  # the kernel's bumper law (Eq. 2.3)
-            # |F_b| grows with |r|: its largest is at an extreme of the stroke
-            f[i] = max(
-                abs(forces.bumper_eval(x, c[1], c[2], c[3], c[4])) for x in (r_min[i], r_max[i])
-            )
-        out["bumper_force_max"] = f
-    return out
 
 
 def _fast_chunk(C, rec, h, L, Q, X, P, r0, f0, sos, i_start, band, width):
@@ -183,84 +109,6 @@ def _chunks(n, n_jobs, chunk_size):
         raise ValueError(f"chunk_size must be >= 1, got {chunk_size!r}")
     chunk_size = int(chunk_size)
     return [slice(i, min(n, i + chunk_size)) for i in range(0, n, chunk_size)]
-
-
-def _as_sequence(value, cls, name, default=None):
-    """``value`` as a non-empty list of ``cls``: one instance or a sequence of them."""
-    if value is None and default is not None:
-        return [default]
-    items = [value] if isinstance(value, cls) else list(value) if value is not None else []
-    if not items or not all(isinstance(v, cls) for v in items):
-        raise TypeError(
-            f"{name} must be a {cls.__name__} or a non-empty sequence of them, got "
-            f"{type(value).__name__}"
-        )
-    return items
-
-
-def _row_index(index, n_rows, n_items, name, items):
-    """Per-row integer index into ``n_items`` things (all rows 0 if ``index`` is None)."""
-    if index is None:
-        if n_items != 1:
-            raise ValueError(f"{name} is required when {items} holds {n_items} entries")
-        return np.zeros(n_rows, dtype=np.int64)
-    idx = np.asarray(index)
-    if idx.shape != (n_rows,) or not np.issubdtype(idx.dtype, np.integer):
-        raise ValueError(
-            f"{name} must be {n_rows} integers (one per design row), got shape {idx.shape} "
-            f"of {idx.dtype}"
-        )
-    if n_rows and (idx.min() < 0 or idx.max() >= n_items):
-        raise ValueError(f"{name} must lie in [0, {n_items - 1}] (indices into {items})")
-    return idx.astype(np.int64)
-
-
-def _row_values(values, n_rows, name, unit):
-    """Per-row finite floats (zeros if ``values`` is None); a scalar broadcasts."""
-    if values is None:
-        return np.zeros(n_rows)
-    out = np.broadcast_to(np.asarray(values, dtype=np.float64), (n_rows,)).copy()
-    if not np.isfinite(out).all():
-        raise ValueError(f"{name} [{unit}] must be finite")
-    return out
-
-
-def _check_rows(X, P, params_index, p_list):
-    """Per-row physical checks of designs against their own constants."""
-    d_s = X[:, VARIABLES.index("d_s")]
-    D_s = P[:, PARAMETER_INDEX["D_s"]]
-    bad = d_s >= D_s
-    if bad.any():
-        i = int(np.argmax(bad))
-        raise ValueError(
-            f"d_s of row {i} ({d_s[i]} m) is not smaller than the coil diameter D_s = "
-            f"{D_s[i]} m of its parameters (entry {params_index[i]} of params)"
-        )
-    sign = P[:, PARAMETER_INDEX["bumper_offset"]]
-    clearance = P[:, PARAMETER_INDEX["q_C"]] + sign * X[:, VARIABLES.index("delta")]
-    bad = clearance < 0
-    if bad.any():
-        i = int(np.argmax(bad))
-        raise ValueError(
-            f"delta of row {i} makes the bumper clearance q_C {'+' if sign[i] > 0 else '-'} "
-            f"delta negative (q_C = {p_list[params_index[i]].q_C} m, delta = {X[i, 1]} m)"
-        )
-
-
-def _levelled_state(X, p_list, pix, levelling, r0, f0, given):
-    """Per-row ``(r0, f0)`` of a levelling (:func:`seatmoo.levelling.initial_state`)."""
-    from seatmoo.levelling import Levelling, initial_state
-
-    lev = Levelling.coerce(levelling)
-    if lev.is_ideal:
-        return r0, f0
-    if given[0] is not None or given[1] is not None:
-        raise ValueError("give either levelling or r0/f0, not both")
-    for j, p in enumerate(p_list):
-        rows = np.flatnonzero(pix == j)
-        if rows.size:
-            r0[rows], f0[rows] = initial_state(X[rows], p, lev)
-    return r0, f0
 
 
 def _summary_table(X, sum_sq, r_min, r_max, status, n_sub, n_used, base_rms, rec, pix):
@@ -292,7 +140,7 @@ def _body_table(X, records, p_list, rec, pix, r0, f0, weighting, i_start, model,
     L, Q = _kernel.step_plan(first.fs)
     band, width = np.empty((0, 6)), 0
     if method == "fast":
-        band, width = _stream_plan(extras, first.fs * Q / L, first.n_samples, L, Q, i_start)
+        band, width = stream_plan(extras, first.fs * Q / L, first.n_samples, L, Q, i_start)
     slices = _chunks(X.shape[0], n_jobs, kw["chunk_size"])
     streamed = [n for n in extras if n not in BODY_COLUMNS]
     # the body's state only for its band r.m.s.; the pan's for any other streamed name
@@ -316,7 +164,7 @@ def _body_table(X, records, p_list, rec, pix, r0, f0, weighting, i_start, model,
         values = {}
         if "pan" in parts:
             P = np.array([p.as_array() for p in p_list])[pix]
-            values = _streamed_values(
+            values = streamed_values(
                 streamed, res["extra"], X, P, r_min, r_max, res["C"], rec, first.fs, L, Q,
                 n_used, i_start, weighting,
             )  # fmt: skip
@@ -447,7 +295,7 @@ def simulate_batch(
     holds no ``g``: gravity changes the accelerations only through where the seat rests.
     """
     check_method(method)
-    extras = _extra_names(objectives, body)
+    extras = extra_names(objectives, body)
     from seatmoo.body import resolve_body
 
     model = resolve_body(body)  # None: the rigid mass
@@ -458,8 +306,8 @@ def simulate_batch(
             "compute them from simulate_history(...) with seatmoo.metrics.objective_values"
         )
     r0_in, f0_in = r0, f0
-    records = _as_sequence(excitations, Excitation, "excitations")
-    p_list = _as_sequence(params, SeatParameters, "params", default=SeatParameters())
+    records = as_sequence(excitations, Excitation, "excitations")
+    p_list = as_sequence(params, SeatParameters, "params", default=SeatParameters())
     X, _, i_start = check_inputs(designs, records[0], p_list[0], weighting, warmup, space)
     first = records[0]
     for j, e in enumerate(records[1:], start=1):
@@ -470,15 +318,15 @@ def simulate_batch(
                 f"and {first.n_samples} samples (resample or trim them first)"
             )
     n = X.shape[0]
-    rec = _row_index(record_index, n, len(records), "record_index", "excitations")
-    pix = _row_index(params_index, n, len(p_list), "params_index", "params")
-    r0 = _row_values(r0, n, "r0", "m")
-    f0 = _row_values(f0, n, "f0", "N")
+    rec = row_index(record_index, n, len(records), "record_index", "excitations")
+    pix = row_index(params_index, n, len(p_list), "params_index", "params")
+    r0 = row_values(r0, n, "r0", "m")
+    f0 = row_values(f0, n, "f0", "N")
     table_p = np.array([p.as_array() for p in p_list])
     P = table_p[pix]
-    _check_rows(X, P, pix, p_list)
+    check_rows(X, P, pix, p_list)
     if levelling is not None:
-        r0, f0 = _levelled_state(X, p_list, pix, levelling, r0, f0, given=(r0_in, f0_in))
+        r0, f0 = levelled_state(X, p_list, pix, levelling, r0, f0, given=(r0_in, f0_in))
     base_rms = np.array([_base_weighted_rms(e, weighting, i_start) for e in records])
     columns = (*RESULT_COLUMNS, "record_index", "params_index", *_added_columns(extras, model))
     if n == 0:
@@ -518,7 +366,7 @@ def simulate_batch(
         h = 1.0 / first.fs
         L, Q = _kernel.step_plan(first.fs)
         sos = np.ascontiguousarray(iso2631.weighting_sos(weighting, first.fs * Q / L))
-        band, width = _stream_plan(extras, first.fs * Q / L, first.n_samples, L, Q, i_start)
+        band, width = stream_plan(extras, first.fs * Q / L, first.n_samples, L, Q, i_start)
         if Q > 1:  # a slow record: the base weighted at the filter's rate too
             base_rms = np.array(
                 [_resampled_weighted_rms(c, first.fs, Q, weighting, i_start) for c in C]
@@ -545,7 +393,7 @@ def simulate_batch(
         n_used = _kernel.filter_points(first.n_samples, L, Q, i_start)
     table = _summary_table(X, sum_sq, r_min, r_max, status, n_sub, n_used, base_rms, rec, pix)
     if extras:
-        values = _streamed_values(
+        values = streamed_values(
             extras, extra, X, P, r_min, r_max, C, rec, first.fs, L, Q, n_used, i_start, weighting
         )
         for name in extras:
@@ -699,7 +547,7 @@ def simulate(
         body=body,
     )
     model = None if "body_seat" not in table.columns else True
-    return table[[*RESULT_COLUMNS, *_added_columns(_extra_names(objectives), model)]]
+    return table[[*RESULT_COLUMNS, *_added_columns(extra_names(objectives), model)]]
 
 
 # the histories of one design (their own module, re-exported here)

@@ -1,0 +1,143 @@
+"""The extra objectives of a batch: their names, the kernel's stream plan, their columns.
+
+Beyond SEAT and RS, :func:`seatmoo.simulation.simulate_batch` adds the objectives asked
+for; the compiled kernel streams their states (:mod:`seatmoo._streams`) and
+:func:`streamed_values` turns those states into one value per row. The module name is
+private; the names inside are not (:mod:`seatmoo.simulation` imports them).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from seatmoo import _kernel, iso2631
+
+__all__ = ["STREAMED", "MTVV_TAU", "extra_names", "stream_plan", "streamed_values"]
+
+#: Objectives the kernel streams beyond SEAT and RS (``bumper_force_max`` follows from
+#: the stroke extremes, the bumper force being monotone in ``|r|``).
+STREAMED = (
+    "vdv_ratio",
+    "mtvv",
+    "peak_weighted",
+    "band_rms_4_10",
+    "contact_time",
+    "body_band_rms_4_10",
+)
+#: Running r.m.s. integration time of the ``"mtvv"`` objective [s] (ISO 2631-1, 6.3.1).
+MTVV_TAU = 1.0
+
+
+def extra_names(objectives, body=None):
+    """Validated objective names beyond the table's ``seat`` and ``rs``, in order.
+
+    Parameters
+    ----------
+    objectives : sequence of str or None
+        Names from :data:`seatmoo.metrics.OBJECTIVES` (None: no extra objective).
+    body : str or BodyModel, optional
+        The load; if given, the objectives of the child's body are refused for the rigid
+        mass (:func:`seatmoo.metrics.check_objectives`).
+    """
+    if objectives is None:
+        return ()
+    from seatmoo.metrics import check_objectives
+
+    names = check_objectives(objectives, body=body)
+    return tuple(n for n in names if n not in ("seat", "rs"))
+
+
+def stream_plan(extras, f_filter, n_samples, L, Q, i_start):
+    """Band-pass sections and state width of the streamed objectives (width 0: none).
+
+    Parameters
+    ----------
+    extras : sequence of str
+        The extra objectives (:func:`extra_names`).
+    f_filter : float
+        Rate the kernel weighs the seat acceleration at [Hz].
+    n_samples, L, Q, i_start : int
+        The record's samples, the step plan (:func:`seatmoo._kernel.step_plan`) and the
+        first evaluated sample.
+
+    Raises
+    ------
+    ValueError
+        If ``mtvv`` is asked for and less than :data:`MTVV_TAU` of record follows the
+        warmup.
+    """
+    if not set(extras) & set(STREAMED):
+        return np.empty((0, 6)), 0
+    from seatmoo.metrics import band_sos
+
+    band = np.ascontiguousarray(band_sos(f_filter))
+    window = 1
+    if "mtvv" in extras:
+        window = int(round(MTVV_TAU * f_filter))
+        if window > _kernel.filter_points(n_samples, L, Q, i_start):
+            raise ValueError(
+                f"the mtvv objective needs {MTVV_TAU:g} s of record after the warmup "
+                f"(its running r.m.s. window)"
+            )
+    return band, _kernel.extra_state(band.shape[0], window)
+
+
+def streamed_values(extras, extra, X, P, r_min, r_max, C, rec, fs, L, Q, n_used, i_start, w):
+    """Objective values from the kernel's streamed states, per row.
+
+    Parameters
+    ----------
+    extras : sequence of str
+        The extra objectives to compute.
+    extra : ndarray, shape (N, width)
+        The kernel's streamed states (:func:`stream_plan`).
+    X, P : ndarray
+        Designs (N, 4) and their constants (N, n_parameters), SI units.
+    r_min, r_max : ndarray, shape (N,)
+        Stroke extremes [m].
+    C : ndarray
+        The records' interpolants (:func:`seatmoo._kernel.base_interpolant`).
+    rec : ndarray of int, shape (N,)
+        Record of each row.
+    fs : float
+        The records' sampling frequency [Hz].
+    L, Q, n_used, i_start : int
+        Step plan, weighed points and first evaluated sample.
+    w : str
+        Frequency weighting.
+
+    Returns
+    -------
+    dict of str to ndarray
+        One array of N values per name of ``extras``.
+    """
+    from seatmoo import forces
+
+    f_filter = fs * Q / L
+    out = {}
+    if "vdv_ratio" in extras:
+        base_vdv = []
+        for c in C:  # the base weighted at the rate it is sampled (Q points per sample)
+            a_w = iso2631.weighted(_kernel.resampled(c, Q), fs * Q, w)[i_start * Q :]
+            base_vdv.append(iso2631.vdv(a_w, fs * Q))
+        seat_vdv = (extra[:, _kernel.X_SUM4] / f_filter) ** 0.25  # ISO 2631-1, 6.3.2
+        out["vdv_ratio"] = seat_vdv / np.array(base_vdv)[rec]
+    if "mtvv" in extras:
+        window = int(round(MTVV_TAU * f_filter))
+        out["mtvv"] = np.sqrt(np.maximum(extra[:, _kernel.X_WINDOW_MAX], 0.0) / window)
+    if "peak_weighted" in extras:
+        out["peak_weighted"] = extra[:, _kernel.X_PEAK].copy()
+    if "band_rms_4_10" in extras:
+        out["band_rms_4_10"] = np.sqrt(extra[:, _kernel.X_BAND_SQ] / n_used)
+    if "contact_time" in extras:
+        out["contact_time"] = extra[:, _kernel.X_CONTACT] / extra[:, _kernel.X_STROKE_POINTS]
+    if "bumper_force_max" in extras:
+        f = np.full(X.shape[0], np.nan)
+        for i in np.flatnonzero(np.isfinite(r_min) & np.isfinite(r_max)):
+            c = forces.design_coefficients(*X[i], P[i])  # the kernel's bumper law (Eq. 2.3)
+            # |F_b| grows with |r|: its largest is at an extreme of the stroke
+            f[i] = max(
+                abs(forces.bumper_eval(x, c[1], c[2], c[3], c[4])) for x in (r_min[i], r_max[i])
+            )
+        out["bumper_force_max"] = f
+    return out
