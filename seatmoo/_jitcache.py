@@ -2,7 +2,7 @@
 
 numba re-uses a cached compiled function as long as the *file that defines it* is
 unchanged. The kernel's functions inline the force laws of other modules
-(:mod:`seatmoo.forces`, :mod:`seatmoo.body`), so after an edit of a force law alone (in a
+(:mod:`seatmoo.forces`, :mod:`seatmoo.body_equations`), so after an edit of a force law alone (in a
 development checkout) numba would load a kernel compiled with the old law: a silently
 wrong answer. :func:`purge_stale_cache` runs when the package is imported: it hashes the
 sources of the package's modules that use numba and, when the hash differs from the one stamped
