@@ -65,17 +65,6 @@ def sub4(x, y):
 
 
 @njit(cache=True, nogil=True, inline="always")
-def accel4(a, F, inv_m):
-    """Relative acceleration ``-a - F/m`` of the rigid mass, lane by lane [m/s^2]."""
-    return (
-        -a[0] - F[0] * inv_m[0],
-        -a[1] - F[1] * inv_m[1],
-        -a[2] - F[2] * inv_m[2],
-        -a[3] - F[3] * inv_m[3],
-    )
-
-
-@njit(cache=True, nogil=True, inline="always")
 def rigid_pan4(F, inv_m):
     """Absolute acceleration ``-F/m`` of the rigid mass, lane by lane [m/s^2]."""
     return (-F[0] * inv_m[0], -F[1] * inv_m[1], -F[2] * inv_m[2], -F[3] * inv_m[3])
@@ -126,7 +115,9 @@ def body4(u, w, B):
 def stage4(r, v, kr, kv, frac, a_t, c, inv_m, f0):
     """RK4 stage slopes of the four rigid lanes at ``(r + frac kr, v + frac kv)``."""
     vs = axpy4(v, frac, kv)
-    return vs, accel4(a_t, forces4(axpy4(r, frac, kr), vs, c, f0), inv_m)
+    # a_pan - a_base with a_pan = -F/m: the bits of -a_base - F/m (negation and the sum's
+    # order are exact), as the integrator's first stage forms it
+    return vs, sub4(rigid_pan4(forces4(axpy4(r, frac, kr), vs, c, f0), inv_m), a_t)
 
 
 @njit(cache=True, nogil=True, inline="always")
