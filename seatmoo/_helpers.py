@@ -11,6 +11,7 @@ import math
 import sys
 
 __all__ = [
+    "finite_positive",
     "json_copy",
     "json_roundtrip",
     "package_version",
@@ -21,6 +22,27 @@ __all__ = [
 
 #: Distributions whose versions are recorded with every stored run.
 VERSIONED = ("numpy", "scipy", "pymoo", "numba", "pandas", "pyarrow")
+
+
+def finite_positive(argument: str, value) -> float:
+    """``value`` as a float, or a ValueError naming the argument unless finite and > 0.
+
+    Parameters
+    ----------
+    argument : str
+        Name of the argument, for the error message.
+    value : object
+        The value; converted with ``float`` (whose own error a non-number raises).
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is not finite or not positive.
+    """
+    value = float(value)
+    if not (math.isfinite(value) and value > 0.0):
+        raise ValueError(f"{argument} must be a finite number > 0, got {value}")
+    return value
 
 
 def positive_number(argument: str, value, unit: str) -> float:

@@ -9,12 +9,13 @@ of the checks (:data:`TIME_TOLERANCE`, :data:`MAX_RESAMPLING_FACTOR`,
 
 from __future__ import annotations
 
-import math
 from fractions import Fraction
 
 import numpy as np
 import pandas as pd
 from scipy import signal
+
+from seatmoo._helpers import finite_positive
 
 __all__ = [
     "TIME_TOLERANCE",
@@ -165,9 +166,7 @@ def _sampling_rate(t, column):
 
 def _resampling_factors(fs_in, fs_out):
     """Integers ``(up, down)`` with ``up / down ~= fs_out / fs_in`` for resample_poly."""
-    fs_out = float(fs_out)
-    if not (math.isfinite(fs_out) and fs_out > 0.0):
-        raise ValueError(f"resample_to must be a finite number > 0, got {fs_out}")
+    fs_out = finite_positive("resample_to", fs_out)
     ratio = fs_out / fs_in
     fraction = Fraction(ratio).limit_denominator(MAX_RESAMPLING_FACTOR)
     up, down = fraction.numerator, fraction.denominator

@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 from scipy import signal
 
-from seatmoo._helpers import json_copy
+from seatmoo._helpers import finite_positive, json_copy
 from seatmoo.csv_record import (
     MAX_RESAMPLING_FACTOR,
     RESAMPLING_RTOL,
@@ -411,9 +411,9 @@ def band_limited_noise(duration, fs, band=(0.5, 10.0), rms=1.0, seed=None, name=
     Paper, Section 4. Pintelon, R. and Schoukens, J., System Identification: A Frequency
     Domain Approach, 2nd ed., Wiley, 2012 (random-phase multisines).
     """
-    duration = _positive("duration", duration)
-    fs = _positive("fs", fs)
-    rms = _positive("rms", rms)
+    duration = finite_positive("duration", duration)
+    fs = finite_positive("fs", fs)
+    rms = finite_positive("rms", rms)
     f_low, f_high = _band(band, fs)
     seed = _seed(seed)
     min_duration = max(MIN_PERIODS / f_low, MIN_PERIODS / LOWEST_FREQUENCY)
@@ -473,14 +473,6 @@ def _psd_limits(f, pxx, band=None):
     return bottom, top
 
 
-def _positive(argument, value):
-    """Return ``value`` as a float or raise a ValueError unless positive and finite."""
-    value = float(value)
-    if not (math.isfinite(value) and value > 0.0):
-        raise ValueError(f"{argument} must be a finite number > 0, got {value}")
-    return value
-
-
 def _band(band, fs):
     """Return ``(f_low, f_high)`` or raise unless ``0 < f_low < f_high < fs/2``."""
     try:
@@ -532,7 +524,7 @@ def _sha256(a, fs):
 
 def _integrate(a, fs, order, f_low):
     """Integrate ``a`` ``order`` times in the frequency domain, keeping ``f_low <= f < fs/2``."""
-    f_low = _positive("f_low", f_low)
+    f_low = finite_positive("f_low", f_low)
     n = a.size
     f = np.fft.rfftfreq(n, 1.0 / fs)
     keep = (f >= f_low) & (f < fs / 2.0)
