@@ -13,19 +13,80 @@ import numpy as np
 from numba import njit, types
 from numba.extending import overload
 
+from seatmoo import iso2631
 from seatmoo._kernel import (
     GROUP,
     N_SUB_MAX,
     STATUS_OK,
     STATUS_RESTART,
     STATUS_TOO_STIFF,
+    base_interpolant,
+    resampled,
     run_group,
+    step_plan,
 )
 from seatmoo._stiffness import AT_REST, required_substeps, required_substeps_body
 from seatmoo.forces import design_coefficients
 from seatmoo.parameters import PARAMETER_INDEX
 
 _M = PARAMETER_INDEX["m"]
+
+
+def weighted_base(C, fs, Q, weighting, i_start):
+    """A record's base acceleration weighted at ``Q`` points per sample [m/s^2].
+
+    Parameters
+    ----------
+    C : ndarray, shape (T, 7)
+        The record's :func:`seatmoo._kernel.base_interpolant`.
+    fs : float
+        The record's sampling rate [Hz].
+    Q : int
+        Points per sample interval (:func:`seatmoo._kernel.step_plan`).
+    weighting : str
+        Frequency weighting of :func:`seatmoo.iso2631.weighting_sos`.
+    i_start : int
+        First evaluated sample (the warmup's end).
+
+    Returns
+    -------
+    ndarray
+        The weighted points from sample ``i_start`` on, at the rate ``Q fs``.
+    """
+    return iso2631.weighted(resampled(C, Q), fs * Q, weighting)[i_start * Q :]
+
+
+def record_inputs(records, weighting, i_start):
+    """The integrator's inputs from records of one rate and one length.
+
+    Parameters
+    ----------
+    records : sequence of seatmoo.Excitation
+        The batch's records.
+    weighting : str
+        Frequency weighting of :func:`seatmoo.iso2631.weighting_sos`.
+    i_start : int
+        First evaluated sample (the warmup's end).
+
+    Returns
+    -------
+    tuple
+        ``(C, h, L, Q, sos, base_rms)``: the records' interpolants stacked (S, T, 7), the
+        sample interval [s], the step plan (:func:`seatmoo._kernel.step_plan`), the
+        weighting filter at the filter's rate ``Q fs / L`` and, for a record slower than
+        the filter (``Q > 1``), the records' weighted r.m.s. at that rate [m/s^2] (None
+        otherwise: the record's own rate serves).
+    """
+    C = np.ascontiguousarray(np.stack([base_interpolant(e.acceleration) for e in records]))
+    fs = records[0].fs
+    L, Q = step_plan(fs)
+    sos = np.ascontiguousarray(iso2631.weighting_sos(weighting, fs * Q / L))
+    base_rms = None
+    if Q > 1:  # a slow record: the base weighted at the filter's rate too
+        base_rms = np.array(
+            [float(np.sqrt(np.mean(weighted_base(c, fs, Q, weighting, i_start) ** 2))) for c in C]
+        )
+    return C, 1.0 / fs, L, Q, sos, base_rms
 
 
 def _streamed(extra, states):

@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from seatmoo._batch import run_batch
-from seatmoo._kernel import base_interpolant, filter_points, resampled, step_plan
+from seatmoo._batch import record_inputs, run_batch
+from seatmoo._kernel import base_interpolant, filter_points
 
 __all__ = ["summaries", "history"]
 
@@ -34,7 +34,6 @@ def summaries(method, X, records, p_list, rec, pix, r0, f0, weighting, i_start, 
     None if not streamed) and ``C``
     (the records' interpolants, fast method only).
     """
-    from seatmoo import iso2631
 
     n = X.shape[0]
     if method == "reference":
@@ -73,23 +72,7 @@ def summaries(method, X, records, p_list, rec, pix, r0, f0, weighting, i_start, 
     table_b = np.array([model.coefficients(p) for p in p_list])
     Bd = np.ascontiguousarray(table_b[pix])
     P = np.ascontiguousarray(np.array([p.as_array() for p in p_list])[pix])
-    C = np.ascontiguousarray(np.stack([base_interpolant(e.acceleration) for e in records]))
-    fs = records[0].fs
-    h = 1.0 / fs
-    L, Q = step_plan(fs)
-    sos = np.ascontiguousarray(iso2631.weighting_sos(weighting, fs * Q / L))
-    base_rms = None
-    if Q > 1:  # a slow record: the base weighted at the filter's rate too
-        base_rms = np.array(
-            [
-                np.sqrt(
-                    np.mean(
-                        iso2631.weighted(resampled(c, Q), fs * Q, weighting)[i_start * Q :] ** 2
-                    )
-                )
-                for c in C
-            ]
-        )
+    C, h, L, Q, sos, base_rms = record_inputs(records, weighting, i_start)
     band = par.get("band", np.empty((0, 6)))
     width = int(par.get("width", 0))
     streams = par.get("parts", ()) if width else ()

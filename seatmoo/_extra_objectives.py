@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from seatmoo import _kernel, iso2631
+from seatmoo._batch import weighted_base
 
 __all__ = ["STREAMED", "MTVV_TAU", "extra_names", "stream_plan", "streamed_values"]
 
@@ -118,8 +119,7 @@ def streamed_values(extras, extra, X, P, r_min, r_max, C, rec, fs, L, Q, n_used,
     if "vdv_ratio" in extras:
         base_vdv = []
         for c in C:  # the base weighted at the rate it is sampled (Q points per sample)
-            a_w = iso2631.weighted(_kernel.resampled(c, Q), fs * Q, w)[i_start * Q :]
-            base_vdv.append(iso2631.vdv(a_w, fs * Q))
+            base_vdv.append(iso2631.vdv(weighted_base(c, fs, Q, w, i_start), fs * Q))
         seat_vdv = (extra[:, _kernel.X_SUM4] / f_filter) ** 0.25  # ISO 2631-1, 6.3.2
         out["vdv_ratio"] = seat_vdv / np.array(base_vdv)[rec]
     if "mtvv" in extras:

@@ -79,12 +79,6 @@ def _base_weighted_rms(excitation, weighting, i_start):
     return rms
 
 
-def _resampled_weighted_rms(C, fs, Q, weighting, i_start):
-    """Weighted r.m.s. of a record's interpolant at ``Q`` points per sample [m/s^2]."""
-    a_w = iso2631.weighted(_kernel.resampled(C, Q), fs * Q, weighting)
-    return float(np.sqrt(np.mean(a_w[i_start * Q :] ** 2)))
-
-
 def _added_columns(extras, model):
     """Columns a body model and the extra objectives add after ``params_index``."""
     body = BODY_COLUMNS if model is not None else ()
@@ -360,17 +354,10 @@ def simulate_batch(
 
         # the records' interpolants (O(T) each, shared by all rows); steps of L samples
         # with the weighting filter of the step rate (see seatmoo._kernel)
-        C = np.ascontiguousarray(
-            np.stack([_kernel.base_interpolant(e.acceleration) for e in records])
-        )
-        h = 1.0 / first.fs
-        L, Q = _kernel.step_plan(first.fs)
-        sos = np.ascontiguousarray(iso2631.weighting_sos(weighting, first.fs * Q / L))
+        C, h, L, Q, sos, rms_filtered = _batch.record_inputs(records, weighting, i_start)
         band, width = stream_plan(extras, first.fs * Q / L, first.n_samples, L, Q, i_start)
-        if Q > 1:  # a slow record: the base weighted at the filter's rate too
-            base_rms = np.array(
-                [_resampled_weighted_rms(c, first.fs, Q, weighting, i_start) for c in C]
-            )
+        if rms_filtered is not None:  # a slow record: the base weighted at the filter's rate
+            base_rms = rms_filtered
         # Rows ordered by design (Coulomb force first, then wire, orifice and offset), then
         # record and constants: the kernel runs neighbours in groups of four, and runs of
         # one design or of near designs take the same branches and substeps at the same
