@@ -118,6 +118,55 @@ def _group_rows_typed(Bd, i0, i1, i2, i3):
     return lambda Bd, i0, i1, i2, i3: (Bd[i0], Bd[i1], Bd[i2], Bd[i3])
 
 
+def run_history(x, excitation, params, body, weighting, r0, f0):
+    """One design's histories at every sample of its record, and its status.
+
+    Parameters
+    ----------
+    x : array_like, shape (4,)
+        The design, SI units.
+    excitation : seatmoo.Excitation
+        The base record.
+    params : seatmoo.SeatParameters
+        Model constants.
+    body : ndarray or None
+        The body mode ``(m_r, m_1, omega_1^2, 2 zeta_1 omega_1)``
+        (:meth:`seatmoo.body.BodyModel.coefficients`), or None for the rigid mass.
+    weighting : str
+        Frequency weighting of :func:`seatmoo.iso2631.weighting_sos`.
+    r0, f0 : float
+        Initial displacement [m] (at rest) and constant force on the pan [N].
+
+    Returns
+    -------
+    (ndarray, int)
+        ``out`` of shape (3, T) for the rigid mass or (4, T) with a body: ``r`` [m],
+        ``v`` [m/s], the pan acceleration and the body acceleration [m/s^2], a step per
+        sample; and the run's status (:data:`seatmoo._kernel.STATUS_TEXT`).
+    """
+    C = base_interpolant(excitation.acceleration)
+    out = np.zeros((3 if body is None else 4, C.shape[0]))
+    status = run_batch(
+        C[None],
+        np.zeros(1, dtype=np.int64),
+        1.0 / excitation.fs,
+        1,  # a step per sample: the histories at every sample
+        1,
+        np.ascontiguousarray(x, dtype=np.float64)[None, :],
+        params.as_array()[None, :],
+        None if body is None else np.ascontiguousarray(body, dtype=np.float64)[None, :],
+        np.array([float(r0)]),
+        np.array([float(f0)]),
+        np.ascontiguousarray(iso2631.weighting_sos(weighting, excitation.fs)),
+        0,
+        out,
+        np.empty((0, 6)),
+        None,
+        None,
+    )[3][0]
+    return out, int(status)
+
+
 @njit(cache=True, nogil=True, inline="always")
 def _settle(q, res, sum_sq, r_min, r_max, status, n_sub, n_out, again, body_sq):
     """Record design ``q``'s run ``res``, or queue it again with more substeps.

@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from seatmoo._batch import record_inputs, run_batch
-from seatmoo._kernel import base_interpolant, filter_points
+from seatmoo._batch import record_inputs, run_batch, run_history
+from seatmoo._kernel import filter_points
 
 __all__ = ["summaries", "history"]
 
@@ -121,31 +121,11 @@ def history(method, x, excitation, params, model, weighting, r0=0.0, f0=0.0):
     It starts at rest at ``r0`` [m] with the constant force ``f0`` [N] on the pan (the
     levelling's :func:`seatmoo.levelling.initial_state`), the body modes at their sag.
     """
-    from seatmoo import iso2631
 
     if method == "reference":
         from seatmoo.reference import reference_body_history
 
         return reference_body_history(x, excitation, params, model, r0=r0, f0=f0)
     _one_mode(model)
-    C = base_interpolant(excitation.acceleration)
-    out = np.zeros((4, C.shape[0]))
-    status = run_batch(
-        C[None],
-        np.zeros(1, dtype=np.int64),
-        1.0 / excitation.fs,
-        1,
-        1,
-        np.ascontiguousarray(x, dtype=np.float64)[None, :],
-        params.as_array()[None, :],
-        model.coefficients(params)[None, :],
-        np.array([float(r0)]),
-        np.array([float(f0)]),
-        np.ascontiguousarray(iso2631.weighting_sos(weighting, excitation.fs)),
-        0,
-        out,
-        np.empty((0, 6)),
-        None,
-        None,
-    )[3][0]
+    out, status = run_history(x, excitation, params, model.coefficients(params), weighting, r0, f0)
     return out[0], out[1], out[2], out[3], status

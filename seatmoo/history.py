@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from seatmoo import _batch, _kernel, iso2631
+from seatmoo import _batch, _kernel
 from seatmoo._inputs import check_inputs, check_method
 from seatmoo.design import DesignSpace
 from seatmoo.excitation import Excitation
@@ -203,26 +203,7 @@ def simulate_history(
 
         r, v, acc, status = reference_history(x, excitation, params, r0=r0[0], f0=f0[0])
     else:
-        out = np.zeros((3, a.shape[0]))
-        sos = np.ascontiguousarray(iso2631.weighting_sos(weighting, excitation.fs))
-        status = _batch.run_batch(
-            _kernel.base_interpolant(a)[None, :, :],
-            np.zeros(1, dtype=np.int64),
-            1.0 / excitation.fs,
-            1,  # a step per sample: the histories at every sample
-            1,
-            X,
-            params.as_array()[None, :],
-            None,  # the rigid mass
-            r0,
-            f0,
-            sos,
-            0,
-            out,
-            np.empty((0, 6)),
-            None,
-            None,
-        )[3][0]
+        out, status = _batch.run_history(x, excitation, params, None, weighting, r0[0], f0[0])
         r, v, acc = out
     if status != _kernel.STATUS_OK:
         # a failed run's samples past the failure are not a trajectory: no numbers
