@@ -208,6 +208,17 @@ def controlled_derivatives(kind, cp, r, v, vb, s1, s2, s3, a_base, c, inv_m, f0)
         + friction_eval(v, c[C_STRIBECK], c[C_INV_V_ST], c[C_F_C], c[C_INV_V_COUL])
         + f0
     )
+    return controlled_rates(kind, cp, r, v, vb, s1, s2, s3, a_base, F_rest, inv_m)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def controlled_rates(kind, cp, r, v, vb, s1, s2, s3, a_base, F_rest, inv_m):
+    """:func:`controlled_derivatives` given ``F_rest``, the force of the passive parts.
+
+    ``F_rest`` is the spring, bumper and friction force plus the constant force [N] at
+    ``(r, v)``: the compiled integrator evaluates the friction's exponentials of four
+    designs at once and passes the sum in.
+    """
     vs = v + vb
     dvb = a_base - cp[P_OMEGA_HP] * vb
     ds1 = 0.0
@@ -313,3 +324,33 @@ def mr_velocity_rate(kind, cp, v_env, gap):
     c01 = c0 + MR_C1A + MR_C1B * u
     d = (1.0 + c0 / c01) * v_env + ((MR_ALPHA_A + MR_ALPHA_B * u) * MR_Z_MAX + MR_K0 * gap) / c01
     return MR_N * (MR_GAMMA + MR_BETA) * MR_Z_MAX ** (MR_N - 1.0) * d
+
+
+@njit(cache=True, nogil=True, inline="always")
+def switches(kind, cp):
+    """Whether the law switches (on-off): its force jumps where a signal changes sign."""
+    if kind == SH_ADD:
+        return True
+    if kind == MR:
+        return cp[P_MODE] != MR_CONSTANT
+    if kind == LQR:
+        return False
+    return cp[P_MODE] == MODE_ON_OFF
+
+
+@njit(cache=True, nogil=True, inline="always")
+def switch_signal(kind, cp, v, vb, a_pan, a_base):
+    """The signal whose sign, against the relative velocity's, switches the law, and its
+    rate: ``(s, ds/dt)`` [m/s, m/s^2].
+
+    The pan's absolute velocity ``v + vb`` for the skyhook, SH-ADD (its skyhook part) and
+    the MR damper's voltage, the base's ``-vb`` for the groundhook, the hybrid's blend
+    ``alpha vs - (1 - alpha) vb`` (:func:`damping_command`); ``a_pan`` and ``a_base`` are
+    the absolute accelerations of pan and base [m/s^2].
+    """
+    if kind == GROUNDHOOK:
+        return -vb, -a_base
+    if kind == HYBRID:
+        al = cp[P_ALPHA]
+        return al * (v + vb) - (1.0 - al) * vb, al * a_pan - (1.0 - al) * a_base
+    return v + vb, a_pan

@@ -260,6 +260,29 @@ def test_control_none_is_the_passive_seat(short_record):
         assert np.array_equal(a[col].to_numpy(), b[col].to_numpy())
 
 
+@pytest.mark.parametrize(
+    "control", [Skyhook(mode="on-off"), Hybrid(alpha=0.3), ActiveLQR()], ids=lambda c: c.name
+)
+def test_controlled_rows_do_not_depend_on_their_lanes(control, short_record):
+    # the controlled kernel runs rows four at a time: a row's bits must not depend on the
+    # rows it shares a group with, on the chunking or on the order (within one process)
+    rng = np.random.default_rng(11)
+    sp = DesignSpace.paper()
+    X = sp.xl + rng.random((9, 4)) * (sp.xu - sp.xl)
+    cols = ["seat", "rs", "r_min", "r_max", "power", "power_supplied", "vdv_ratio"]
+    kw = dict(control=control, objectives=["seat", "rs", "vdv_ratio"])
+    whole = seatmoo.simulate(X, short_record, n_jobs=1, **kw)
+    chunked = seatmoo.simulate(X, short_record, n_jobs=2, chunk_size=3, **kw)
+    order = rng.permutation(9)
+    shuffled = seatmoo.simulate(X[order], short_record, n_jobs=1, **kw)
+    alone = seatmoo.simulate(X[4], short_record, **kw)
+    for col in cols:
+        a = whole[col].to_numpy()
+        assert np.array_equal(a, chunked[col].to_numpy()), col
+        assert np.array_equal(a[order], shuffled[col].to_numpy()), col
+        assert np.array_equal(a[4:5], alone[col].to_numpy()), col
+
+
 def test_controlled_table_columns(short_record):
     x = np.array([1.39e-3, 2.1e-3, 4.36e-3, 12.0])
     t = seatmoo.simulate(x, short_record, control=Skyhook(), objectives=["seat", "rs", "mtvv"])

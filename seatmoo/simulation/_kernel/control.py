@@ -1,28 +1,32 @@
 """Compiled integrator of the seat with a controlled damper (numba, no GIL).
 
-A separate integrator from the passive seat's four-lane kernel
-(:mod:`seatmoo.simulation._kernel.integrator`),
-so that the passive seat keeps its code, its bits and its speed whatever the controllers
-do: ``simulate(..., control=None)`` never reaches this module. It shares everything else
-with the passive kernel: the force laws (:mod:`seatmoo.forces`: spring, bumpers,
-friction; the orifice damper is replaced by the controller's, :mod:`seatmoo.control.laws`),
-the base record's interpolant and step plan (:mod:`seatmoo.simulation._kernel.interpolant`), the
-weighting
-filter and the streamed objectives (:mod:`seatmoo.simulation._kernel.streams`), the stroke's
-turning points
-and the refinement near the friction zone and the bumper thresholds
-(:func:`seatmoo.simulation._kernel.integrator.interval_substeps`), and the substep counts from the
-force laws'
-slopes (:func:`seatmoo.simulation._kernel.stiffness.required_substeps`) to which the controller's
-own
-eigenvalue bound is added (:func:`seatmoo.control.laws.control_eigenvalue`, and for the
-MR damper the velocity-dependent Bouc-Wen rate, step by step).
+A separate integrator from the passive seat's kernel
+(:mod:`seatmoo.simulation._kernel.integrator`), so that the passive seat keeps its code,
+its bits and its speed whatever the controllers do: ``simulate(..., control=None)``
+never reaches this module. It shares everything else with the passive kernel: the force
+laws (:mod:`seatmoo.forces`: spring, bumpers, friction; the orifice damper is replaced
+by the controller's, :mod:`seatmoo.control.laws`), the base record's interpolant and
+step plan (:mod:`seatmoo.simulation._kernel.interpolant`), the weighting filter and the
+streamed objectives (:mod:`seatmoo.simulation._kernel.streams`), the stroke's turning
+points, the refinement near the friction zone and the bumper thresholds
+(:func:`seatmoo.simulation._kernel.integrator.interval_substeps`), and the eigenvalue
+bound of the force laws (:func:`seatmoo.simulation._kernel.stiffness.eigenvalue_bound`),
+to which the controller's own is added (:func:`seatmoo.control.laws.control_eigenvalue`,
+and for the MR damper the velocity-dependent Bouc-Wen rate, step by step).
 
-One design at a time (no lanes), classical RK4 on the eight states of
-:mod:`seatmoo.control.laws`, steps of ``L`` samples each split in substeps; the pan's
-acceleration weighted at the step ends, the stroke extremes at the step ends and at the
-turning points inside substeps. A design whose visited range demands more substeps than
-it ran with restarts from rest with enough (as the passive kernel does).
+Four designs at a time (:data:`GROUP` lanes, as the passive kernel), classical RK4 on the
+eight states of :mod:`seatmoo.control.laws`, steps of ``L`` samples each split in
+substeps: the lanes advance in lockstep, their eight friction exponentials at a stage
+evaluated as two 4-lane vectors (:func:`seatmoo.simulation._kernel.exp.exp4`), and a lane
+that needs fewer substeps in a step keeps its state through the others' (each lane does
+exactly the operations it would do alone). The rates at a substep's end serve as the
+next substep's first stage (four evaluations a substep). The substeps per step come
+from one eigenvalue bound, the force laws' plus the controller's, not from two counts
+added; an on-off law takes :data:`N_SWITCH` substeps in a step where it may switch. The
+pan's acceleration is weighted at the step ends, the stroke extremes taken at the step
+ends and at the turning points inside substeps. A design whose visited range demands
+more substeps than it ran with restarts from rest with enough (as the passive kernel
+does), in a later group.
 """
 
 from __future__ import annotations
@@ -33,12 +37,15 @@ import numpy as np
 from numba import njit
 
 from seatmoo.control.laws import (
+    MR,
     N_STATE,
     bouc_wen_rates,
     control_eigenvalue,
-    controlled_derivatives,
+    controlled_rates,
     initial_actuator,
     mr_velocity_rate,
+    switch_signal,
+    switches,
 )
 from seatmoo.forces import (
     C_B1,
@@ -51,7 +58,11 @@ from seatmoo.forces import (
     C_K,
     C_STRIBECK,
     design_coefficients,
+    friction_exponents,
+    friction_from_exponentials,
+    position_force_eval,
 )
+from seatmoo.simulation._kernel.exp import exp4
 from seatmoo.simulation._kernel.integrator import (
     CHECK_EVERY,
     N_SUB_MAX,
@@ -65,152 +76,302 @@ from seatmoo.simulation._kernel.integrator import (
     turning_point,
 )
 from seatmoo.simulation._kernel.interpolant import MIDPOINT
-from seatmoo.simulation._kernel.lanes import refined_base
-from seatmoo.simulation._kernel.stiffness import AT_REST, Z_TARGET, required_substeps
-from seatmoo.simulation._kernel.streams import stream_extra, stroke_point, weigh
+from seatmoo.simulation._kernel.lanes import lane_base, pick4
+from seatmoo.simulation._kernel.stiffness import (
+    AT_REST,
+    eigenvalue_bound,
+    substeps_for,
+)
+from seatmoo.simulation._kernel.streams import stream_extra, stroke_point, weigh4
 
 _RESTART = 4
+#: Designs integrated side by side (as the passive kernel's lanes).
+GROUP = 4
+#: Substeps of a step in which an on-off law may switch. RK4 stepping through the jump of
+#: the command loses an order at the switch; measured on the reference test's records
+#: (tests/simulation/test_control.py): the on-off skyhook's RS moves from the
+#: reference by 0.57 % with one substep a step and by 0.1 % with four.
+N_SWITCH = 4
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _rk4(y, k1, k2, k3, k4, dt):
-    return y + dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+def _axpy(x, a, k):
+    """The stage state ``x + a k`` of the eight states."""
+    return (
+        x[0] + a * k[0], x[1] + a * k[1], x[2] + a * k[2], x[3] + a * k[3],
+        x[4] + a * k[4], x[5] + a * k[5], x[6] + a * k[6], x[7] + a * k[7],
+    )  # fmt: skip
 
 
-@njit(cache=True, nogil=True)
-def _stage(kind, cp, x, dx, frac, a_t, c, inv_m, f0, out):
-    """Rates of the state ``x + frac dx`` into ``out``; returns the pan acceleration."""
-    r = x[0] + frac * dx[0]
-    v = x[1] + frac * dx[1]
-    vb = x[2] + frac * dx[2]
-    s1 = x[3] + frac * dx[3]
-    s2 = x[4] + frac * dx[4]
-    s3 = x[5] + frac * dx[5]
-    dv, dvb, ds1, ds2, ds3, Fd, a_pan = controlled_derivatives(
-        kind, cp, r, v, vb, s1, s2, s3, a_t, c, inv_m, f0
+@njit(cache=True, nogil=True, inline="always")
+def _passive_force(r, v, c, f0, e_st, e_coul):
+    """Spring, bumpers, friction and the constant force [N], from the exponentials."""
+    F_f = friction_from_exponentials(v, e_st, e_coul, c[C_STRIBECK], c[C_INV_V_ST], c[C_F_C])
+    return position_force_eval(r, c) + F_f + f0
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _lane_rates(kind, cp, y, a_t, F_rest, inv_m):
+    """Rates of the eight states at ``y`` and the pan's acceleration."""
+    dv, dvb, ds1, ds2, ds3, Fd, a_pan = controlled_rates(
+        kind, cp, y[0], y[1], y[2], y[3], y[4], y[5], a_t, F_rest, inv_m
     )
-    p = Fd * v
-    out[0] = v
-    out[1] = dv
-    out[2] = dvb
-    out[3] = ds1
-    out[4] = ds2
-    out[5] = ds3
-    out[6] = p
-    out[7] = -p if p < 0.0 else 0.0
-    return a_pan
+    p = Fd * y[1]
+    return (y[1], dv, dvb, ds1, ds2, ds3, p, -p if p < 0.0 else 0.0), a_pan
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _rates4(kind, cps, Y, a_t, c, inv_m, f0):
+    """Rates and pan accelerations of four lanes at their states ``Y``.
+
+    The passive parts' forces as :func:`seatmoo.forces.total_from_exponentials` with the
+    eight exponentials as two 4-lane vectors (:func:`seatmoo.simulation._kernel.exp.exp4`,
+    within 2 units in the last place of ``math.exp``); the controlled damper's law is
+    :func:`seatmoo.control.laws.controlled_rates`.
+    """
+    y0, y1, y2, y3 = Y
+    z0, w0 = friction_exponents(y0[1], c[0][C_INV_V_ST], c[0][C_INV_V_COUL])
+    z1, w1 = friction_exponents(y1[1], c[1][C_INV_V_ST], c[1][C_INV_V_COUL])
+    z2, w2 = friction_exponents(y2[1], c[2][C_INV_V_ST], c[2][C_INV_V_COUL])
+    z3, w3 = friction_exponents(y3[1], c[3][C_INV_V_ST], c[3][C_INV_V_COUL])
+    e0, g0, e1, g1 = exp4(z0, w0, z1, w1)
+    e2, g2, e3, g3 = exp4(z2, w2, z3, w3)
+    k0, A0 = _lane_rates(kind, cps[0], y0, a_t[0],
+                         _passive_force(y0[0], y0[1], c[0], f0[0], e0, g0), inv_m[0])  # fmt: skip
+    k1, A1 = _lane_rates(kind, cps[1], y1, a_t[1],
+                         _passive_force(y1[0], y1[1], c[1], f0[1], e1, g1), inv_m[1])  # fmt: skip
+    k2, A2 = _lane_rates(kind, cps[2], y2, a_t[2],
+                         _passive_force(y2[0], y2[1], c[2], f0[2], e2, g2), inv_m[2])  # fmt: skip
+    k3, A3 = _lane_rates(kind, cps[3], y3, a_t[3],
+                         _passive_force(y3[0], y3[1], c[3], f0[3], e3, g3), inv_m[3])  # fmt: skip
+    return (k0, k1, k2, k3), (A0, A1, A2, A3)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _stage4(X, K, frac, kind, cps, a_t, c, inv_m, f0):
+    """Rates of four lanes at ``x + frac k`` (``frac`` per lane)."""
+    Y = (
+        _axpy(X[0], frac[0], K[0]),
+        _axpy(X[1], frac[1], K[1]),
+        _axpy(X[2], frac[2], K[2]),
+        _axpy(X[3], frac[3], K[3]),
+    )
+    return _rates4(kind, cps, Y, a_t, c, inv_m, f0)[0]
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _rk4(x, dt, k1, k2, k3, k4):
+    """The RK4 combination of the eight states."""
+    w = dt / 6.0
+    return (
+        x[0] + w * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0]),
+        x[1] + w * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1]),
+        x[2] + w * (k1[2] + 2.0 * k2[2] + 2.0 * k3[2] + k4[2]),
+        x[3] + w * (k1[3] + 2.0 * k2[3] + 2.0 * k3[3] + k4[3]),
+        x[4] + w * (k1[4] + 2.0 * k2[4] + 2.0 * k3[4] + k4[4]),
+        x[5] + w * (k1[5] + 2.0 * k2[5] + 2.0 * k3[5] + k4[5]),
+        x[6] + w * (k1[6] + 2.0 * k2[6] + 2.0 * k3[6] + k4[6]),
+        x[7] + w * (k1[7] + 2.0 * k2[7] + 2.0 * k3[7] + k4[7]),
+    )
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _finite(x):
+    ok = True
+    for q in range(N_STATE):
+        ok = ok and math.isfinite(x[q])
+    return ok
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _lane_count(acc_rel, Hk, x, a_pan, a_base, g1, g2, v_coul, n_base, kind, cp, lam):
+    """Substeps of one lane's step: the passive kernel's refinements near the friction
+    zone and the bumper thresholds, :data:`N_SWITCH` where an on-off law may switch
+    inside the step, and for the MR damper the Bouc-Wen rate over the
+    velocity the step may reach, added to the lane's eigenvalue bound ``lam``."""
+    nk = interval_substeps(acc_rel, Hk, x[0], x[1], g1, g2, v_coul, n_base, n_base)
+    if switches(kind, cp) and nk < N_SWITCH:
+        # a switch may fall inside the step: the relative velocity or the law's signal
+        # may change sign (predicted from their rates, with the friction zone's margin)
+        s, ds = switch_signal(kind, cp, x[1], x[2], a_pan, a_base)
+        if abs(x[1]) < 1.5 * acc_rel * Hk or abs(s) < 1.5 * abs(ds) * Hk:
+            nk = N_SWITCH
+    if kind == MR:
+        v_env = 1.5 * (abs(x[1]) + acc_rel * Hk)
+        lam_v = mr_velocity_rate(kind, cp, v_env, 1.5 * abs(x[0] - x[5]) + v_env * Hk)
+        nk = max(nk, substeps_for(Hk, lam + lam_v))
+    return nk
 
 
 @njit(cache=True, nogil=True)
-def _run(C, h, L, c, m, r0, f0, kind, cp, sos, i_start, n_base, lam_ctrl, band, ex, use_ex):
-    """One attempt at one design with ``n_base`` substeps per step (plus refinements).
+def _run_group(Cs, h, L, c, m, r0, f0, kind, cps, sos, i_start, n, lam, lam_ctrl, on, band, EX,
+               use_ex):  # fmt: skip
+    """Four designs (lanes) side by side, each with its substeps per step ``n[q]``.
 
-    Returns ``(sum_sq, lo, hi, status, need, E0, E1, Es0, Es1)``: the weighted sum of
-    squares, the stroke extremes, the status (``_RESTART`` when the visited range needs
-    ``need`` substeps), and the energies at the warmup's end and at the record's end.
+    ``lam[q]`` is the eigenvalue bound ``n[q]`` comes from (the force laws' over the range
+    expected, plus the controller's own ``lam_ctrl[q]``,
+    :func:`seatmoo.control.laws.control_eigenvalue`): the MR damper adds its Bouc-Wen
+    rate to it step by step.
+
+    The lanes advance together substep by substep, so that the processor overlaps their
+    four dependency chains; a lane that needs fewer substeps in a step keeps its state
+    through the others' extra ones, and each lane performs exactly the operations it
+    would perform alone (its result does not depend on the other lanes). ``on`` marks
+    the lanes to integrate (updated: a lane stops on failure or restart). Returns per
+    lane ``(sum_sq, lo, hi, status, need, lam_need, E0, E1, Es0, Es1)`` as arrays: the
+    weighted sum of squares, the stroke extremes, the status (``_RESTART`` when the
+    visited range needs ``need`` substeps, from the bound ``lam_need``), and the
+    energies at the warmup's end and the record's end.
     """
-    T = C.shape[0]
+    C0, C1, C2, C3 = Cs
+    T = C0.shape[0]
     last = T - 1
     n_steps = (last + L - 1) // L
-    inv_m = 1.0 / m
     H = L * h
     half = L // 2
     mid_col = 0 if L % 2 == 0 else MIDPOINT
+    cp0, cp1, cp2, cp3 = cps
+    c0, c1, c2, c3 = c
+    inv_m = (1.0 / m[0], 1.0 / m[1], 1.0 / m[2], 1.0 / m[3])
+    g1 = (c0[C_G1], c1[C_G1], c2[C_G1], c3[C_G1])
+    g2 = (c0[C_G2], c1[C_G2], c2[C_G2], c3[C_G2])
+    v_coul = (1.0 / c0[C_INV_V_COUL], 1.0 / c1[C_INV_V_COUL], 1.0 / c2[C_INV_V_COUL],
+              1.0 / c3[C_INV_V_COUL])  # fmt: skip
     n_sec = sos.shape[0]
-    z1 = np.zeros(n_sec)
-    z2 = np.zeros(n_sec)
-    x = np.zeros(N_STATE)
-    x[0] = r0
-    x[3] = initial_actuator(kind, cp)
-    x[5] = r0  # the MR damper's internal displacement starts at the piston's
-    k1 = np.zeros(N_STATE)
-    k2 = np.zeros(N_STATE)
-    k3 = np.zeros(N_STATE)
-    k4 = np.zeros(N_STATE)
-    xn = np.zeros(N_STATE)
-    zero = np.zeros(N_STATE)
-    A = _stage(kind, cp, x, zero, 0.0, C[0, 0], c, inv_m, f0, k1)
-    s = 0.0
-    lo = np.inf
-    hi = -np.inf
-    E0 = 0.0
-    Es0 = 0.0
-    v_abs = 0.0
-    r_abs = abs(r0)
-    seen_v = 0.0
-    seen_r = 0.0
-    g1, g2 = c[C_G1], c[C_G2]
-    v_coul = 1.0 / c[C_INV_V_COUL]
-    n_ctrl = int(math.ceil(H * lam_ctrl / Z_TARGET))
+    Z1 = np.zeros((n_sec, GROUP))
+    Z2 = np.zeros((n_sec, GROUP))
+    sums = np.zeros(GROUP)
+    lo = np.full(GROUP, np.inf)
+    hi = np.full(GROUP, -np.inf)
+    status = np.full(GROUP, STATUS_OK)
+    need = np.zeros(GROUP, dtype=np.int64)
+    E0 = np.zeros(GROUP)
+    Es0 = np.zeros(GROUP)
+    v_abs = np.zeros(GROUP)
+    r_abs = np.array([abs(r0[0]), abs(r0[1]), abs(r0[2]), abs(r0[3])])
+    seen = np.zeros((GROUP, 2))
+    ks = np.zeros(GROUP, dtype=np.int64)
+    lam_need = np.zeros(GROUP)
+    x0 = (r0[0], 0.0, 0.0, initial_actuator(kind, cp0), 0.0, r0[0], 0.0, 0.0)
+    x1 = (r0[1], 0.0, 0.0, initial_actuator(kind, cp1), 0.0, r0[1], 0.0, 0.0)
+    x2 = (r0[2], 0.0, 0.0, initial_actuator(kind, cp2), 0.0, r0[2], 0.0, 0.0)
+    x3 = (r0[3], 0.0, 0.0, initial_actuator(kind, cp3), 0.0, r0[3], 0.0, 0.0)
+    X = (x0, x1, x2, x3)
+    cps = (cp0, cp1, cp2, cp3)
+    K1, A = _rates4(kind, cps, X, (C0[0, 0], C1[0, 0], C2[0, 0], C3[0, 0]), c, inv_m, f0)
     started = False
     for k in range(n_steps + 1):
+        if not (on[0] or on[1] or on[2] or on[3]):
+            break
         i0 = k * L
         counted = i0 >= i_start
         if counted and not started:  # the energies from the first counted step end on
-            E0, Es0 = x[6], x[7]
+            for q in range(GROUP):
+                E0[q], Es0[q] = X[q][6], X[q][7]
             started = True
         if i0 <= last:  # a step end on the record's grid: weighed (as the passive kernel)
-            xw = weigh(A, z1, z2, sos)
+            xw = weigh4(A, Z1, Z2, sos)
             if counted:
-                s += xw * xw
+                for q in range(GROUP):
+                    sums[q] += xw[q] * xw[q]
             if use_ex:
-                stream_extra(xw, A, counted, ex, band)
+                for q in range(GROUP):
+                    stream_extra(xw[q], A[q], counted, EX[q], band)
         if counted:
-            lo = min(lo, x[0])
-            hi = max(hi, x[0])
-            if use_ex:
-                stroke_point(ex, x[0], g1)
+            for q in range(GROUP):
+                lo[q] = min(lo[q], X[q][0])
+                hi[q] = max(hi[q], X[q][0])
+                if use_ex:
+                    stroke_point(EX[q], X[q][0], g1[q])
         if k == n_steps:
             break
         span = min(L, last - i0)
         Hk = span * h
-        a0 = C[i0, 0]
-        acc_rel = abs(a0 - A)
-        nk = interval_substeps(acc_rel, Hk, x[0], x[1], g1, g2, v_coul, n_base, n_base)
-        v_env = 1.5 * (abs(x[1]) + acc_rel * Hk)
-        lam_v = mr_velocity_rate(kind, cp, v_env, 1.5 * abs(x[0] - x[5]) + v_env * Hk)
-        nk = max(nk, n_base + n_ctrl + int(math.ceil(Hk * lam_v / Z_TARGET)))
-        if nk > 64 * N_SUB_MAX:
-            return s, lo, hi, STATUS_TOO_STIFF, nk, E0, x[6], Es0, x[7]
-        dt = Hk / nk
-        for j in range(nk):
-            if nk == 1 and span == L:
-                am, a1 = C[i0 + half, mid_col], C[i0 + L, 0]
+        a0 = (C0[i0, 0], C1[i0, 0], C2[i0, 0], C3[i0, 0])
+        for q in range(GROUP):
+            if on[q]:
+                ks[q] = _lane_count(
+                    abs(a0[q] - A[q]), Hk, X[q], A[q], a0[q], g1[q], g2[q], v_coul[q], n[q],
+                    kind, cps[q], lam[q],
+                )  # fmt: skip
             else:
-                am, a1 = refined_base(C, i0, j, nk, span)
-            _stage(kind, cp, x, zero, 0.0, a0, c, inv_m, f0, k1)
-            _stage(kind, cp, x, k1, 0.5 * dt, am, c, inv_m, f0, k2)
-            _stage(kind, cp, x, k2, 0.5 * dt, am, c, inv_m, f0, k3)
-            _stage(kind, cp, x, k3, dt, a1, c, inv_m, f0, k4)
-            for q in range(N_STATE):
-                xn[q] = _rk4(x[q], k1[q], k2[q], k3[q], k4[q], dt)
-            if counted and (x[1] > 0.0) != (xn[1] > 0.0):
-                tp = turning_point(x[0], x[1], xn[0], xn[1], dt)
-                lo = min(lo, tp)
-                hi = max(hi, tp)
-            for q in range(N_STATE):
-                x[q] = xn[q]
-            a0 = a1
-        A = _stage(kind, cp, x, zero, 0.0, a0, c, inv_m, f0, k1)
-        v_abs = max(v_abs, abs(x[1]))
-        r_abs = max(r_abs, abs(x[0]))
+                ks[q] = 0
+        for q in range(GROUP):
+            if ks[q] > 64 * N_SUB_MAX:
+                status[q] = STATUS_TOO_STIFF
+                need[q] = ks[q]
+                on[q] = False
+                ks[q] = 0
+        n0, n1, n2, n3 = ks[0], ks[1], ks[2], ks[3]
+        dt = (Hk / max(n0, 1), Hk / max(n1, 1), Hk / max(n2, 1), Hk / max(n3, 1))
+        hdt = (0.5 * dt[0], 0.5 * dt[1], 0.5 * dt[2], 0.5 * dt[3])
+        for j in range(max(max(n0, n1), max(n2, n3))):
+            m0, e0 = lane_base(C0, i0, j, n0, span, L, half, mid_col)
+            m1, e1 = lane_base(C1, i0, j, n1, span, L, half, mid_col)
+            m2, e2 = lane_base(C2, i0, j, n2, span, L, half, mid_col)
+            m3, e3 = lane_base(C3, i0, j, n3, span, L, half, mid_col)
+            am = (m0, m1, m2, m3)
+            a1 = (e0, e1, e2, e3)
+            K2 = _stage4(X, K1, hdt, kind, cps, am, c, inv_m, f0)
+            K3 = _stage4(X, K2, hdt, kind, cps, am, c, inv_m, f0)
+            K4 = _stage4(X, K3, dt, kind, cps, a1, c, inv_m, f0)
+            XN = (
+                _rk4(X[0], dt[0], K1[0], K2[0], K3[0], K4[0]),
+                _rk4(X[1], dt[1], K1[1], K2[1], K3[1], K4[1]),
+                _rk4(X[2], dt[2], K1[2], K2[2], K3[2], K4[2]),
+                _rk4(X[3], dt[3], K1[3], K2[3], K3[3], K4[3]),
+            )
+            KN, AN = _rates4(kind, cps, XN, a1, c, inv_m, f0)  # the next substep's k1
+            do = (j < n0, j < n1, j < n2, j < n3)
+            if counted:
+                for q in range(GROUP):
+                    if do[q] and (X[q][1] > 0.0) != (XN[q][1] > 0.0):
+                        tp = turning_point(X[q][0], X[q][1], XN[q][0], XN[q][1], dt[q])
+                        lo[q] = min(lo[q], tp)
+                        hi[q] = max(hi[q], tp)
+            X = (
+                XN[0] if do[0] else X[0],
+                XN[1] if do[1] else X[1],
+                XN[2] if do[2] else X[2],
+                XN[3] if do[3] else X[3],
+            )
+            K1 = (
+                KN[0] if do[0] else K1[0],
+                KN[1] if do[1] else K1[1],
+                KN[2] if do[2] else K1[2],
+                KN[3] if do[3] else K1[3],
+            )
+            A = pick4(do, AN, A)
+        xs = X
+        for q in range(GROUP):  # the visited range
+            v_abs[q] = max(v_abs[q], abs(xs[q][1]))
+            r_abs[q] = max(r_abs[q], abs(xs[q][0]))
         if k % CHECK_EVERY == CHECK_EVERY - 1:
-            if r_abs > R_LIMIT or v_abs > V_LIMIT:
-                return s, lo, hi, STATUS_OUT_OF_BOUNDS, n_base, E0, x[6], Es0, x[7]
-            for q in range(N_STATE):
-                if not math.isfinite(x[q]):
-                    return s, lo, hi, STATUS_NONFINITE, n_base, E0, x[6], Es0, x[7]
-            if v_abs > seen_v or r_abs > seen_r:
-                seen_v, seen_r = v_abs, r_abs
-                need = required_substeps(H, v_abs, r_abs, c, m)
-                if need > n_base:
-                    return s, lo, hi, _RESTART, need, E0, x[6], Es0, x[7]
-    for q in range(N_STATE):
-        if not math.isfinite(x[q]):
-            return s, lo, hi, STATUS_NONFINITE, n_base, E0, x[6], Es0, x[7]
-    if r_abs > R_LIMIT or v_abs > V_LIMIT:
-        return s, lo, hi, STATUS_OUT_OF_BOUNDS, n_base, E0, x[6], Es0, x[7]
-    return s, lo, hi, STATUS_OK, n_base, E0, x[6], Es0, x[7]
+            for q in range(GROUP):
+                if not on[q]:
+                    continue
+                if r_abs[q] > R_LIMIT or v_abs[q] > V_LIMIT:
+                    status[q] = STATUS_OUT_OF_BOUNDS
+                elif not _finite(xs[q]):
+                    status[q] = STATUS_NONFINITE
+                elif v_abs[q] > seen[q, 0] or r_abs[q] > seen[q, 1]:
+                    seen[q, 0], seen[q, 1] = v_abs[q], r_abs[q]
+                    lam_f = eigenvalue_bound(v_abs[q], r_abs[q], c[q], m[q])
+                    lam_need[q] = lam_f + lam_ctrl[q]
+                    need[q] = substeps_for(H, lam_need[q])
+                    if need[q] > n[q]:
+                        status[q] = _RESTART
+                on[q] = status[q] == STATUS_OK
+    xs = X
+    E1 = np.array([X[0][6], X[1][6], X[2][6], X[3][6]])
+    Es1 = np.array([X[0][7], X[1][7], X[2][7], X[3][7]])
+    for q in range(GROUP):
+        if on[q]:
+            if not _finite(xs[q]):
+                status[q] = STATUS_NONFINITE
+            elif r_abs[q] > R_LIMIT or v_abs[q] > V_LIMIT:
+                status[q] = STATUS_OUT_OF_BOUNDS
+    return sums, lo, hi, status, need, lam_need, E0, E1, Es0, Es1
 
 
 @njit(cache=True, nogil=True)
@@ -241,6 +402,10 @@ def run_controlled(C, rec, h, L, X, P, kind, CP, r0, f0, sos, i_start, band, ext
     energy_supplied)``: per row the weighted sum of squares, the stroke extremes, the
     status, the base substeps per step, and the damper's dissipated and supplied
     energies from the warmup's end to the record's end [J].
+
+    Rows run four at a time (:func:`_run_group`); a row whose visited range needs more
+    substeps than it ran with runs again from rest with enough, in a later group. A
+    row's result depends on its own inputs alone, whatever the grouping.
     """
     N = X.shape[0]
     sum_sq = np.zeros(N)
@@ -250,36 +415,60 @@ def run_controlled(C, rec, h, L, X, P, kind, CP, r0, f0, sos, i_start, band, ext
     n_sub = np.zeros(N, dtype=np.int64)
     energy = np.full(N, np.nan)
     supplied = np.full(N, np.nan)
+    if N == 0:
+        return sum_sq, r_min, r_max, status, n_sub, energy, supplied
     H = L * h
     use_ex = extra.shape[1] > 0
+    width = max(extra.shape[1], 1)
+    cz = []
+    lam_ctrl = np.zeros(N)
+    lam = np.zeros(N)  # each row's eigenvalue bound, of its substeps per step
     for i in range(N):
         c = design_coefficients(X[i, 0], X[i, 1], X[i, 2], X[i, 3], P[i])
-        m = P[i, 0]
-        cp = CP[i]
-        inv_m = 1.0 / m
-        lam_ctrl = control_eigenvalue(kind, cp, inv_m)
-        cz = _passive_free(c, 0.0)  # friction, spring and bumpers; the control apart
-        n = min(required_substeps(H, AT_REST, max(AT_REST, abs(r0[i])), cz, m), N_SUB_MAX)
-        while True:
-            ex = extra[i]
-            ex[:] = 0.0
-            res = _run(
-                C[rec[i]], h, L, cz, m, r0[i], f0[i], kind, cp, sos, i_start, n, lam_ctrl,
-                band, ex, use_ex,
+        cz.append(_passive_free(c, 0.0))  # friction, spring and bumpers; the control apart
+        lam_ctrl[i] = control_eigenvalue(kind, CP[i], 1.0 / P[i, 0])
+        lam_rest = eigenvalue_bound(AT_REST, max(AT_REST, abs(r0[i])), cz[i], P[i, 0])
+        lam[i] = lam_rest + lam_ctrl[i]
+        n_sub[i] = min(substeps_for(H, lam[i]), N_SUB_MAX)
+    pending = list(range(N))
+    while len(pending) > 0:
+        retry = []
+        for g in range(0, len(pending), GROUP):
+            rows = [pending[min(g + q, len(pending) - 1)] for q in range(GROUP)]
+            on = np.array([g + q < len(pending) for q in range(GROUP)])
+            i0, i1, i2, i3 = rows[0], rows[1], rows[2], rows[3]
+            EX = np.zeros((GROUP, width))
+            out = _run_group(
+                (C[rec[i0]], C[rec[i1]], C[rec[i2]], C[rec[i3]]), h, L,
+                (cz[i0], cz[i1], cz[i2], cz[i3]),
+                (P[i0, 0], P[i1, 0], P[i2, 0], P[i3, 0]),
+                (r0[i0], r0[i1], r0[i2], r0[i3]), (f0[i0], f0[i1], f0[i2], f0[i3]),
+                kind, (CP[i0], CP[i1], CP[i2], CP[i3]), sos, i_start,
+                np.array([n_sub[i0], n_sub[i1], n_sub[i2], n_sub[i3]]),
+                np.array([lam[i0], lam[i1], lam[i2], lam[i3]]),
+                np.array([lam_ctrl[i0], lam_ctrl[i1], lam_ctrl[i2], lam_ctrl[i3]]),
+                on.copy(), band, EX, use_ex,
             )  # fmt: skip
-            s, lo, hi, st, need, E0, E1, Es0, Es1 = res
-            if st == _RESTART:
-                if need >= N_SUB_MAX:
-                    status[i] = STATUS_TOO_STIFF
+            s, lo, hi, st, need, lam_need, E0, E1, Es0, Es1 = out
+            for q in range(GROUP):
+                if g + q >= len(pending):
                     break
-                n = min(max(need, n + 1), N_SUB_MAX)
-                continue
-            status[i] = st
-            if st == STATUS_OK:
-                sum_sq[i], r_min[i], r_max[i] = s, lo, hi
-                energy[i], supplied[i] = E1 - E0, Es1 - Es0
-            break
-        n_sub[i] = n
+                i = rows[q]
+                if st[q] == _RESTART:
+                    if need[q] >= N_SUB_MAX:
+                        status[i] = STATUS_TOO_STIFF
+                    else:
+                        n_sub[i] = min(max(need[q], n_sub[i] + 1), N_SUB_MAX)
+                        lam[i] = max(lam[i], lam_need[q])
+                        retry.append(i)
+                    continue
+                status[i] = st[q]
+                if st[q] == STATUS_OK:
+                    sum_sq[i], r_min[i], r_max[i] = s[q], lo[q], hi[q]
+                    energy[i], supplied[i] = E1[q] - E0[q], Es1[q] - Es0[q]
+                    if use_ex:
+                        extra[i, :] = EX[q]
+        pending = retry
     return sum_sq, r_min, r_max, status, n_sub, energy, supplied
 
 

@@ -88,8 +88,8 @@ def max_chord_slope(xmax, c, velocity):
 
 
 @njit(cache=True, nogil=True)
-def required_substeps(h, vmax, rmax, c, m):
-    """Substeps per interval ``h`` that keep ``dt |lambda| <= Z_TARGET`` over the range.
+def eigenvalue_bound(vmax, rmax, c, m):
+    """Bound on ``|lambda|`` of the rigid mass over the visited range [1/s].
 
     ``|lambda| <= max|dF/dv| / m + sqrt(max|dF/dr| / m)`` for the local linearisation of
     ``m r'' + F(r, r') = 0`` (the module notes); the margin of 10 % on the visited
@@ -97,8 +97,20 @@ def required_substeps(h, vmax, rmax, c, m):
     """
     s_v = max_chord_slope(1.1 * vmax, c, True)
     s_r = max_chord_slope(1.1 * rmax, c, False)
-    lam = s_v / m + math.sqrt(s_r / m)
+    return s_v / m + math.sqrt(s_r / m)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def substeps_for(h, lam):
+    """Substeps per interval ``h`` that keep ``dt |lambda| <= Z_TARGET`` (at least one)."""
     return max(1, int(math.ceil(h * lam / Z_TARGET)))
+
+
+@njit(cache=True, nogil=True)
+def required_substeps(h, vmax, rmax, c, m):
+    """Substeps per interval ``h`` that keep ``dt |lambda| <= Z_TARGET`` over the range
+    (:func:`eigenvalue_bound`)."""
+    return substeps_for(h, eigenvalue_bound(vmax, rmax, c, m))
 
 
 @njit(cache=True, nogil=True)
