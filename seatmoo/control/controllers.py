@@ -134,6 +134,8 @@ class Controller:
         row = np.zeros(laws.N_CONTROL)
         for index, value in values.items():
             row[getattr(laws, index)] = value
+        if row[laws.P_TAU] > 0.0:  # the lag's rate, multiplied in the compiled laws
+            row[laws.P_RATE] = 1.0 / row[laws.P_TAU]
         return row
 
     def replace(self, **changes):

@@ -81,6 +81,7 @@ P_K_V = 8  # LQR gain on v [N s/m]
 P_K_VB = 9  # LQR gain on vb [N s/m]
 P_F_MAX = 10  # LQR force limit [N]
 P_STROKE = 11  # LQR stroke limit [m]
+P_RATE = 15  # 1/tau [1/s] (0 when tau = 0): the lag's rate, set with P_TAU
 
 # --------------------------------------------------- the MR damper (Spencer et al. 1997)
 # Parameters of the phenomenological model identified by Spencer, Dyke, Sain and Carlson
@@ -135,8 +136,13 @@ def _clip_coefficient(F_want, v, c_min, c_max):
     """
     if F_want * v <= 0.0:
         return c_min
-    c = F_want / v
-    return c_max if c > c_max else (c_min if c < c_min else c)
+    # compared before dividing: most of the time the command sits at a bound
+    a, av = abs(F_want), abs(v)
+    if a >= c_max * av:
+        return c_max
+    if a <= c_min * av:
+        return c_min
+    return F_want / v
 
 
 @njit(cache=True, nogil=True)
@@ -246,7 +252,7 @@ def controlled_rates(kind, cp, r, v, vb, s1, s2, s3, a_base, F_rest, inv_m):
         F_cmd = _lqr_command(cp, r, v, vb)
         if tau > 0.0:
             Fd = cp[P_C_MIN] * v + s1
-            ds1 = (F_cmd - s1) / tau
+            ds1 = (F_cmd - s1) * cp[P_RATE]
         else:
             Fd = cp[P_C_MIN] * v + F_cmd
         a_pan = -(F_rest + Fd) * inv_m
@@ -257,14 +263,14 @@ def controlled_rates(kind, cp, r, v, vb, s1, s2, s3, a_base, F_rest, inv_m):
             want = cp[P_GAIN] * (cp[P_ALPHA] * vs - (1.0 - cp[P_ALPHA]) * vb)
         if tau > 0.0:
             Fd = cp[P_C_MIN] * v + s1
-            ds1 = (want - s1) / tau
+            ds1 = (want - s1) * cp[P_RATE]
         else:
             Fd = cp[P_C_MIN] * v + want
         a_pan = -(F_rest + Fd) * inv_m
     elif tau > 0.0:
         Fd = s1 * v  # the lagged damping coefficient
         a_pan = -(F_rest + Fd) * inv_m
-        ds1 = (damping_command(kind, cp, v, vs, vb, a_pan) - s1) / tau
+        ds1 = (damping_command(kind, cp, v, vs, vb, a_pan) - s1) * cp[P_RATE]
     else:  # instantaneous (not SH-ADD: its command depends on the force it sets)
         Fd = damping_command(kind, cp, v, vs, vb, 0.0) * v
         a_pan = -(F_rest + Fd) * inv_m
@@ -281,13 +287,18 @@ def initial_actuator(kind, cp):
 
 @njit(cache=True, nogil=True)
 def control_eigenvalue(kind, cp, inv_m):
-    """Bound on the controller's own eigenvalues and added damping rate [1/s].
+    """Bounds on the controller's eigenvalues [1/s]: ``(lam_coupled, lam_lag)``.
 
-    The actuator lag ``1/tau``; the largest damping over the mass, ``c_max/m``; for the
-    LQR the feedback gains' ``|K_v|/m + sqrt(|K_r|/m)`` and for the MR damper its voltage
-    filter ``eta`` and the ``y``-``z`` coupling ``A alpha_max/(c0 + c1)`` (the part of
-    the Bouc-Wen rate that grows with the velocity is bounded step by step:
-    :func:`mr_velocity_rate`).
+    ``lam_coupled`` adds to the force laws' bound of the seat's own motion
+    (:func:`seatmoo.simulation._kernel.stiffness.eigenvalue_bound`): the largest damping
+    over the mass, ``c_max/m``; for the LQR the feedback gains' ``|K_v|/m +
+    sqrt(|K_r|/m)``; for the MR damper everything it adds (its voltage filter ``eta``,
+    the ``y``-``z`` coupling ``A alpha_max/(c0 + c1)`` and its damping over the mass; the
+    part of the Bouc-Wen rate that grows with the velocity is bounded step by step:
+    :func:`mr_velocity_rate`). ``lam_lag = 1/tau`` is the actuator lag's own real
+    eigenvalue, a block of its own: the command drives it, and it reaches the motion only
+    through the damping it sets, already counted in ``lam_coupled``. The integrator keeps
+    ``dt max(lam_seat + lam_coupled, lam_lag) <= Z_TARGET``.
     """
     lam = 0.0
     if kind == MR:
@@ -296,7 +307,16 @@ def control_eigenvalue(kind, cp, inv_m):
         c0 = MR_C0A + MR_C0B * u
         c1 = MR_C1A + MR_C1B * u
         lam += cp[P_GAIN] * (c0 * c1 / (c0 + c1) + MR_K0) * inv_m
-        return lam
+        return lam, 0.0
+    lag = cp[P_RATE]  # 1/tau, 0 without a lag
+    if kind == LQR:
+        lam += (abs(cp[P_K_V]) + cp[P_C_MIN]) * inv_m + math.sqrt(abs(cp[P_K_R]) * inv_m)
+        lam += abs(cp[P_K_VB]) * inv_m
+    elif cp[P_MODE] == MODE_IDEAL:
+        lam += (cp[P_C_MIN] + cp[P_GAIN]) * inv_m
+    else:
+        lam += cp[P_C_MAX] * inv_m
+    return lam, lag
     if cp[P_TAU] > 0.0:
         lam += 1.0 / cp[P_TAU]
     if kind == LQR:

@@ -16,6 +16,7 @@ import pandas as pd
 
 from seatmoo._jitcache import compile_notice
 from seatmoo.control.controllers import Controller
+from seatmoo.control.laws import N_CONTROL
 from seatmoo.metrics import CONTROL_OBJECTIVES
 from seatmoo.simulation._kernel import COMPILE_SECONDS
 from seatmoo.simulation._kernel import driver as _batch
@@ -75,7 +76,7 @@ def control_rows(control, X, P):
     n = X.shape[0]
     items = _as_controllers(control, n)
     kind = items[0].kind if items else 0
-    rows = np.zeros((n, 16))
+    rows = np.zeros((n, N_CONTROL))
     for i, c in enumerate(items):
         if isinstance(c, ActiveLQR):
             k = design_coefficients(X[i, 0], X[i, 1], X[i, 2], X[i, 3], P[i])[0]

@@ -11,8 +11,9 @@ streamed objectives (:mod:`seatmoo.simulation._kernel.streams`), the stroke's tu
 points, the refinement near the friction zone and the bumper thresholds
 (:func:`seatmoo.simulation._kernel.integrator.interval_substeps`), and the eigenvalue
 bound of the force laws (:func:`seatmoo.simulation._kernel.stiffness.eigenvalue_bound`),
-to which the controller's own is added (:func:`seatmoo.control.laws.control_eigenvalue`,
-and for the MR damper the velocity-dependent Bouc-Wen rate, step by step).
+to which the controller's damping is added (:func:`seatmoo.control.laws.control_eigenvalue`,
+and for the MR damper the velocity-dependent Bouc-Wen rate, step by step); the actuator
+lag's own eigenvalue is a block apart, taken if larger.
 
 Four designs at a time (:data:`GROUP` lanes, as the passive kernel), classical RK4 on the
 eight states of :mod:`seatmoo.control.laws`, steps of ``L`` samples each split in
@@ -21,8 +22,8 @@ evaluated as two 4-lane vectors (:func:`seatmoo.simulation._kernel.exp.exp4`), a
 that needs fewer substeps in a step keeps its state through the others' (each lane does
 exactly the operations it would do alone). The rates at a substep's end serve as the
 next substep's first stage (four evaluations a substep). The substeps per step come
-from one eigenvalue bound, the force laws' plus the controller's, not from two counts
-added; an on-off law takes :data:`N_SWITCH` substeps in a step where it may switch. The
+from one eigenvalue bound, not from counts added; an on-off law takes
+:data:`N_SWITCH` substeps in a step where it may switch. The
 pan's acceleration is weighted at the step ends, the stroke extremes taken at the step
 ends and at the turning points inside substeps. A design whose visited range demands
 more substeps than it ran with restarts from rest with enough (as the passive kernel
@@ -90,7 +91,9 @@ GROUP = 4
 #: Substeps of a step in which an on-off law may switch. RK4 stepping through the jump of
 #: the command loses an order at the switch; measured on the reference test's records
 #: (tests/simulation/test_control.py): the on-off skyhook's RS moves from the
-#: reference by 0.57 % with one substep a step and by 0.1 % with four.
+#: reference by 0.57 % with one substep a step and by 0.14 % with four in the steps
+#: where its signal may change sign (0.10 % if the relative velocity's sign changes
+#: were refined too, for 50 % more time: there the force ``c v`` does not jump).
 N_SWITCH = 4
 
 
@@ -191,10 +194,11 @@ def _lane_count(acc_rel, Hk, x, a_pan, a_base, g1, g2, v_coul, n_base, kind, cp,
     velocity the step may reach, added to the lane's eigenvalue bound ``lam``."""
     nk = interval_substeps(acc_rel, Hk, x[0], x[1], g1, g2, v_coul, n_base, n_base)
     if switches(kind, cp) and nk < N_SWITCH:
-        # a switch may fall inside the step: the relative velocity or the law's signal
-        # may change sign (predicted from their rates, with the friction zone's margin)
+        # a switch may fall inside the step: the law's signal may change sign (predicted
+        # from its rate, with the friction zone's margin). Where the relative velocity
+        # changes sign the force c v is zero on either side: no jump to resolve.
         s, ds = switch_signal(kind, cp, x[1], x[2], a_pan, a_base)
-        if abs(x[1]) < 1.5 * acc_rel * Hk or abs(s) < 1.5 * abs(ds) * Hk:
+        if abs(s) < 1.5 * abs(ds) * Hk:
             nk = N_SWITCH
     if kind == MR:
         v_env = 1.5 * (abs(x[1]) + acc_rel * Hk)
@@ -204,14 +208,14 @@ def _lane_count(acc_rel, Hk, x, a_pan, a_base, g1, g2, v_coul, n_base, kind, cp,
 
 
 @njit(cache=True, nogil=True)
-def _run_group(Cs, h, L, c, m, r0, f0, kind, cps, sos, i_start, n, lam, lam_ctrl, on, band, EX,
-               use_ex):  # fmt: skip
+def _run_group(Cs, h, L, c, m, r0, f0, kind, cps, sos, i_start, n, lam, lam_ctrl, lam_lag, on,
+               band, EX, use_ex):  # fmt: skip
     """Four designs (lanes) side by side, each with its substeps per step ``n[q]``.
 
-    ``lam[q]`` is the eigenvalue bound ``n[q]`` comes from (the force laws' over the range
-    expected, plus the controller's own ``lam_ctrl[q]``,
-    :func:`seatmoo.control.laws.control_eigenvalue`): the MR damper adds its Bouc-Wen
-    rate to it step by step.
+    ``lam[q]`` is the eigenvalue bound ``n[q]`` comes from: the force laws' over the range
+    expected plus the controller's ``lam_ctrl[q]``, or the actuator lag's ``lam_lag[q]``
+    if larger (:func:`seatmoo.control.laws.control_eigenvalue`); the MR damper adds its
+    Bouc-Wen rate to it step by step.
 
     The lanes advance together substep by substep, so that the processor overlaps their
     four dependency chains; a lane that needs fewer substeps in a step keeps its state
@@ -357,7 +361,7 @@ def _run_group(Cs, h, L, c, m, r0, f0, kind, cps, sos, i_start, n, lam, lam_ctrl
                 elif v_abs[q] > seen[q, 0] or r_abs[q] > seen[q, 1]:
                     seen[q, 0], seen[q, 1] = v_abs[q], r_abs[q]
                     lam_f = eigenvalue_bound(v_abs[q], r_abs[q], c[q], m[q])
-                    lam_need[q] = lam_f + lam_ctrl[q]
+                    lam_need[q] = max(lam_f + lam_ctrl[q], lam_lag[q])
                     need[q] = substeps_for(H, lam_need[q])
                     if need[q] > n[q]:
                         status[q] = _RESTART
@@ -422,13 +426,14 @@ def run_controlled(C, rec, h, L, X, P, kind, CP, r0, f0, sos, i_start, band, ext
     width = max(extra.shape[1], 1)
     cz = []
     lam_ctrl = np.zeros(N)
+    lam_lag = np.zeros(N)
     lam = np.zeros(N)  # each row's eigenvalue bound, of its substeps per step
     for i in range(N):
         c = design_coefficients(X[i, 0], X[i, 1], X[i, 2], X[i, 3], P[i])
         cz.append(_passive_free(c, 0.0))  # friction, spring and bumpers; the control apart
-        lam_ctrl[i] = control_eigenvalue(kind, CP[i], 1.0 / P[i, 0])
+        lam_ctrl[i], lam_lag[i] = control_eigenvalue(kind, CP[i], 1.0 / P[i, 0])
         lam_rest = eigenvalue_bound(AT_REST, max(AT_REST, abs(r0[i])), cz[i], P[i, 0])
-        lam[i] = lam_rest + lam_ctrl[i]
+        lam[i] = max(lam_rest + lam_ctrl[i], lam_lag[i])
         n_sub[i] = min(substeps_for(H, lam[i]), N_SUB_MAX)
     pending = list(range(N))
     while len(pending) > 0:
@@ -447,6 +452,7 @@ def run_controlled(C, rec, h, L, X, P, kind, CP, r0, f0, sos, i_start, band, ext
                 np.array([n_sub[i0], n_sub[i1], n_sub[i2], n_sub[i3]]),
                 np.array([lam[i0], lam[i1], lam[i2], lam[i3]]),
                 np.array([lam_ctrl[i0], lam_ctrl[i1], lam_ctrl[i2], lam_ctrl[i3]]),
+                np.array([lam_lag[i0], lam_lag[i1], lam_lag[i2], lam_lag[i3]]),
                 on.copy(), band, EX, use_ex,
             )  # fmt: skip
             s, lo, hi, st, need, lam_need, E0, E1, Es0, Es1 = out
