@@ -2,8 +2,8 @@
 
 - :mod:`seatmoo.control.controllers`: the controllers (:class:`Skyhook`,
   :class:`Groundhook`, :class:`Hybrid`, :class:`SkyhookADD`, :class:`MRDamper`,
-  :class:`ActiveLQR`), frozen dataclasses checked on construction; pass one to
-  :func:`seatmoo.simulation.simulate` as ``control=``;
+  :class:`ActiveLQR`, :class:`OrificeValve`), frozen dataclasses checked on
+  construction; pass one to :func:`seatmoo.simulation.simulate` as ``control=``;
 - :mod:`seatmoo.control.laws`: their laws, compiled once and used by the integrator, the
   reference solver and the force loops;
 - :mod:`seatmoo.control.problem`: :class:`SemiActiveSeatProblem`, the passive variables
@@ -23,6 +23,7 @@ from seatmoo.control.controllers import (
     Groundhook,
     Hybrid,
     MRDamper,
+    OrificeValve,
     Skyhook,
     SkyhookADD,
     mr_force_loop,
@@ -50,6 +51,7 @@ __all__ = [
     "SkyhookADD",
     "MRDamper",
     "ActiveLQR",
+    "OrificeValve",
     "DEFAULT_TAU",
     "DEFAULT_F_HP",
     "DEFAULT_MR_SCALE",

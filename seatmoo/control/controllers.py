@@ -66,6 +66,7 @@ __all__ = [
     "SkyhookADD",
     "MRDamper",
     "ActiveLQR",
+    "OrificeValve",
     "DEFAULT_TAU",
     "DEFAULT_F_HP",
     "DEFAULT_MR_SCALE",
@@ -129,6 +130,12 @@ class Controller:
     def as_array(self) -> np.ndarray:
         """The parameter row of the compiled laws (:data:`seatmoo.control.laws.N_CONTROL`)."""
         raise NotImplementedError
+
+    def design_row(self, x, p) -> np.ndarray:
+        """The parameter row for one design ``x`` (d_s, delta, d_o, F_c) with constants
+        ``p`` (:meth:`seatmoo.parameters.SeatParameters.as_array`): :meth:`as_array`,
+        unless the law needs the design (:class:`ActiveLQR`, :class:`OrificeValve`)."""
+        return self.as_array()
 
     def _row(self, **values):
         row = np.zeros(laws.N_CONTROL)
@@ -551,6 +558,73 @@ class ActiveLQR(Controller):
             P_K_R=-K[0], P_K_V=-K[1], P_K_VB=-K[2], P_F_MAX=self.f_max,
             P_STROKE=self.stroke_max,
         )  # fmt: skip
+
+
+    def design_row(self, x, p):
+        from seatmoo.forces import C_K, design_coefficients
+
+        return self.as_array(design_coefficients(x[0], x[1], x[2], x[3], p)[C_K], p[0])
+
+
+#: Orifice diameters an :class:`OrificeValve` accepts [m]: 0.1 to 20 mm.
+_D_RANGE = (1e-4, 0.02)
+
+
+@dataclass(frozen=True)
+class OrificeValve(Controller):
+    """The seat's orifice damper with a two-position valve, switched by the skyhook rule.
+
+    A semi-active version of the paper's damper (Eqs. 2.6-2.8): the oil passes an open
+    orifice ``d_soft`` or, with the valve closed, an orifice ``d_hard``; the valve closes
+    when the skyhook asks for damping (``v_s v > 0``, Karnopp et al. 1974, on-off form)
+    and opens otherwise, through a first-order lag. The damper force is ``F_soft(v) + s
+    (F_hard(v) - F_soft(v))``, ``s`` the valve's position (0 open, 1 closed), each force
+    the orifice law of :func:`seatmoo.forces.damper_eval` with the design's fluid and
+    piston constants. With ``d_soft == d_hard`` it is the passive orifice damper, force
+    for force: the passive seat is one of its settings, so its front holds the passive
+    front.
+
+    Parameters
+    ----------
+    d_soft, d_hard : float, default 4e-3 and 2e-3
+        Orifice diameters [m] with the valve open and closed, in ``[1e-4, 0.02]``
+        (0.1-20 mm; the paper's ``d_o`` spans 0.5-5 mm).
+    tau : float, default :data:`DEFAULT_TAU`
+        Time constant of the valve's first-order lag [s], in ``[0, 1]``.
+    f_hp : float, default :data:`DEFAULT_F_HP`
+        Corner of the base-velocity integrator [Hz], in ``(0, 1]``.
+
+    Raises
+    ------
+    ValueError
+        On a value outside its range (the message names it; a diameter in mm is caught).
+    """
+
+    d_soft: float = 4e-3
+    d_hard: float = 2e-3
+    tau: float = DEFAULT_TAU
+    f_hp: float = DEFAULT_F_HP
+
+    kind = laws.VALVE
+    variables = ("d_soft", "d_hard")
+
+    def __post_init__(self):
+        _check_common(self, with_range=False)
+        for name in ("d_soft", "d_hard"):
+            _number(name, getattr(self, name), *_D_RANGE, "m",
+                    hint=" (a diameter in metres: 4 mm is 0.004)")  # fmt: skip
+
+    def as_array(self):
+        raise ValueError("OrificeValve's row needs the design: use design_row(x, p)")
+
+    def design_row(self, x, p):
+        from seatmoo.forces import C_LAM_A, C_LAM_B, C_TURB_A, C_TURB_B, design_coefficients
+
+        row = self._row(P_TAU=self.tau, P_OMEGA_HP=2 * math.pi * self.f_hp)
+        for start, d in ((laws.P_SOFT, self.d_soft), (laws.P_HARD, self.d_hard)):
+            c = design_coefficients(x[0], x[1], d, x[3], p)
+            row[start : start + 4] = c[C_LAM_B], c[C_TURB_B], c[C_LAM_A], c[C_TURB_A]
+        return row
 
 
 def _mr_loop(t_end, fs, amplitude, frequency, voltage, force_scale=1.0, substeps=64):

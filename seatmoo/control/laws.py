@@ -11,7 +11,8 @@ State of one design, in this order (:data:`N_STATE`)::
     r, v      relative displacement [m] and velocity [m/s] of the pan (as the passive seat)
     vb        the controller's estimate of the base's absolute velocity [m/s]
     s1        actuator state: damping coefficient [N s/m] (semi-active), force [N]
-              (ideal skyhook, active) or the MR damper's filtered voltage [V]
+              (ideal skyhook, active), the MR damper's filtered voltage [V] or the
+              orifice valve's position (0 open, 1 closed) [-]
     s2, s3    the MR damper's Bouc-Wen variable z [m] and internal displacement y [m]
     E, E_sup  energy dissipated in the damper, int F_d v dt [J], and energy supplied by
               an actuator, int max(-F_d v, 0) dt [J]
@@ -39,6 +40,7 @@ from seatmoo.forces import (
     C_INV_V_COUL,
     C_INV_V_ST,
     C_STRIBECK,
+    damper_eval,
     friction_eval,
     position_force_eval,
 )
@@ -51,6 +53,7 @@ HYBRID = 3
 SH_ADD = 4
 MR = 5
 LQR = 6
+VALVE = 7
 
 #: Modes of the skyhook and groundhook laws.
 MODE_CONTINUOUS = 0
@@ -65,7 +68,7 @@ MR_SH_ADD = 2
 #: States per design (see the module notes).
 N_STATE = 8
 #: Length of a controller's parameter row (``Controller.as_array``).
-N_CONTROL = 16
+N_CONTROL = 24
 
 # positions in the parameter row
 P_C_MIN = 0  # lowest damping [N s/m] (LQR: the actuator's passive damping)
@@ -82,6 +85,8 @@ P_K_VB = 9  # LQR gain on vb [N s/m]
 P_F_MAX = 10  # LQR force limit [N]
 P_STROKE = 11  # LQR stroke limit [m]
 P_RATE = 15  # 1/tau [1/s] (0 when tau = 0): the lag's rate, set with P_TAU
+P_SOFT = 16  # valve: the open orifice's (lam_B, turb_B, lam_A, turb_A), 16-19
+P_HARD = 20  # valve: the closed orifice's, 20-23
 
 # --------------------------------------------------- the MR damper (Spencer et al. 1997)
 # Parameters of the phenomenological model identified by Spencer, Dyke, Sain and Carlson
@@ -248,6 +253,19 @@ def controlled_rates(kind, cp, r, v, vb, s1, s2, s3, a_base, F_rest, inv_m):
         ds1 = -MR_ETA * (s1 - u_cmd)  # Eq. (11): the voltage's first-order filter
         ds2 = zd
         ds3 = yd
+    elif kind == VALVE:
+        # an orifice damper whose valve moves between two orifices (Eqs. 2.6-2.8 for
+        # each): the open orifice's force plus the valve state's share of the difference,
+        # exactly the orifice damper when the two are one
+        F_soft = damper_eval(v, cp[P_SOFT], cp[P_SOFT + 1], cp[P_SOFT + 2], cp[P_SOFT + 3])
+        F_hard = damper_eval(v, cp[P_HARD], cp[P_HARD + 1], cp[P_HARD + 2], cp[P_HARD + 3])
+        closed = 1.0 if vs * v > 0.0 else 0.0  # the skyhook's switch
+        if tau > 0.0:
+            Fd = F_soft + s1 * (F_hard - F_soft)
+            ds1 = (closed - s1) * cp[P_RATE]
+        else:
+            Fd = F_soft + closed * (F_hard - F_soft)
+        a_pan = -(F_rest + Fd) * inv_m
     elif kind == LQR:
         F_cmd = _lqr_command(cp, r, v, vb)
         if tau > 0.0:
@@ -280,7 +298,7 @@ def controlled_rates(kind, cp, r, v, vb, s1, s2, s3, a_base, F_rest, inv_m):
 @njit(cache=True, nogil=True)
 def initial_actuator(kind, cp):
     """The actuator state ``s1`` at rest: the lowest damping, no force, no voltage."""
-    if kind == MR or kind == LQR or cp[P_MODE] == MODE_IDEAL:
+    if kind == MR or kind == LQR or kind == VALVE or cp[P_MODE] == MODE_IDEAL:
         return 0.0
     return cp[P_C_MIN]
 
@@ -309,6 +327,8 @@ def control_eigenvalue(kind, cp, inv_m):
         lam += cp[P_GAIN] * (c0 * c1 / (c0 + c1) + MR_K0) * inv_m
         return lam, 0.0
     lag = cp[P_RATE]  # 1/tau, 0 without a lag
+    if kind == VALVE:  # the orifices' slopes are the force laws' (the kernel scans them)
+        return 0.0, lag
     if kind == LQR:
         lam += (abs(cp[P_K_V]) + cp[P_C_MIN]) * inv_m + math.sqrt(abs(cp[P_K_R]) * inv_m)
         lam += abs(cp[P_K_VB]) * inv_m
@@ -349,7 +369,7 @@ def mr_velocity_rate(kind, cp, v_env, gap):
 @njit(cache=True, nogil=True, inline="always")
 def switches(kind, cp):
     """Whether the law switches (on-off): its force jumps where a signal changes sign."""
-    if kind == SH_ADD:
+    if kind == SH_ADD or kind == VALVE:
         return True
     if kind == MR:
         return cp[P_MODE] != MR_CONSTANT

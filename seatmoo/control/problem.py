@@ -41,7 +41,8 @@ FAILED_POWER = CONTROL_OBJECTIVES["power"].failed
 #: [N s/m] up to about twice the critical damping of the stiffest paper seat (2 sqrt(k m)
 #: = 830 N s/m), blends [-], crossover [Hz] around the seat's resonance (0.3-2 Hz), MR
 #: voltage [V] over its identified range and force scale [-] from 1/200 to 1/10 of the
-#: prototype, LQR weights [1/s^4], [1/s^2].
+#: prototype, LQR weights [1/s^4], [1/s^2], the valve's orifices [m] over the paper's
+#: ``d_o`` range (0.5-5 mm).
 CONTROL_BOUNDS = {
     "c_sky": (0.0, 1500.0),
     "c_gnd": (0.0, 1500.0),
@@ -54,6 +55,8 @@ CONTROL_BOUNDS = {
     "force_scale": (0.005, 0.1),
     "q_r": (0.0, 1e6),
     "q_v": (0.0, 1e4),
+    "d_soft": (0.5e-3, 5e-3),
+    "d_hard": (0.5e-3, 5e-3),
 }
 
 

@@ -70,19 +70,12 @@ def control_rows(control, X, P):
     (int, ndarray)
         The kind and the rows.
     """
-    from seatmoo.control.controllers import ActiveLQR
-    from seatmoo.forces import design_coefficients
-
     n = X.shape[0]
     items = _as_controllers(control, n)
     kind = items[0].kind if items else 0
     rows = np.zeros((n, N_CONTROL))
     for i, c in enumerate(items):
-        if isinstance(c, ActiveLQR):
-            k = design_coefficients(X[i, 0], X[i, 1], X[i, 2], X[i, 3], P[i])[0]
-            rows[i] = c.as_array(k, P[i, 0])
-        else:
-            rows[i] = c.as_array()
+        rows[i] = c.design_row(X[i], P[i])
     return kind, rows
 
 

@@ -22,6 +22,7 @@ from seatmoo.control import (
     Groundhook,
     Hybrid,
     MRDamper,
+    OrificeValve,
     Skyhook,
     SkyhookADD,
     mr_force_loop,
@@ -201,6 +202,7 @@ CONTROLLERS = [
     Hybrid(alpha=0.7),
     MRDamper(),
     ActiveLQR(),
+    OrificeValve(),
 ]
 
 
@@ -281,6 +283,39 @@ def test_controlled_rows_do_not_depend_on_their_lanes(control, short_record):
         assert np.array_equal(a, chunked[col].to_numpy()), col
         assert np.array_equal(a[order], shuffled[col].to_numpy()), col
         assert np.array_equal(a[4:5], alone[col].to_numpy()), col
+
+
+def test_valve_with_one_orifice_is_the_passive_seat():
+    # OrificeValve with d_soft == d_hard is the orifice damper force for force: the
+    # controlled kernel (its own integrator, its own substep counts) must give the passive
+    # kernel's answer on the paper record, to both integrators' accuracy: the passive
+    # kernel is within 0.06 % of the reference (docs: validation), so 1e-3 relative;
+    # measured 3.7e-5 (SEAT) and 8.7e-6 (RS) on these designs
+    from seatmoo.presets import paper_excitation
+
+    rng = np.random.default_rng(0)
+    sp = DesignSpace.paper()
+    X = sp.xl + rng.random((6, 4)) * (sp.xu - sp.xl)
+    record = paper_excitation()
+    passive = seatmoo.simulate(X, record)
+    one = [OrificeValve(d_soft=x[2], d_hard=x[2]) for x in X]
+    valve = seatmoo.simulate(X, record, control=one)
+    np.testing.assert_allclose(valve.seat, passive.seat, rtol=1e-3)
+    np.testing.assert_allclose(valve.rs, passive.rs, rtol=1e-3)
+    # the power it dissipates is the orifice's: positive, and no power is supplied
+    assert (valve.power > 0).all() and (valve.power_supplied == 0).all()
+    # a closed orifice that differs does change the seat (the valve acts)
+    harder = seatmoo.simulate(
+        X, record, control=[OrificeValve(d_soft=x[2], d_hard=0.6 * x[2]) for x in X]
+    )
+    assert np.abs(harder.rs.to_numpy() / passive.rs.to_numpy() - 1).max() > 0.05
+
+
+def test_valve_refuses_a_diameter_in_mm():
+    with pytest.raises(ValueError, match=r"d_soft must lie in \[0.0001, 0.02\] m.*0.004"):
+        OrificeValve(d_soft=4.0)
+    with pytest.raises(ValueError, match="needs the design"):
+        OrificeValve().as_array()
 
 
 def test_controlled_table_columns(short_record):

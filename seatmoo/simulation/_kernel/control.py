@@ -40,6 +40,9 @@ from numba import njit
 from seatmoo.control.laws import (
     MR,
     N_STATE,
+    P_HARD,
+    P_SOFT,
+    VALVE,
     bouc_wen_rates,
     control_eigenvalue,
     controlled_rates,
@@ -379,17 +382,23 @@ def _run_group(Cs, h, L, c, m, r0, f0, kind, cps, sos, i_start, n, lam, lam_ctrl
 
 
 @njit(cache=True, nogil=True)
-def _passive_free(c, c_lin):
-    """The design's coefficients with the orifice replaced by a linear ``c_lin`` [N s/m].
+def _scanned(c, kind, cp):
+    """The design's coefficients whose slopes bound the substeps, the control apart.
 
-    For the substep counts only: :func:`seatmoo.simulation._kernel.stiffness.required_substeps`
-    scans the
-    velocity laws' slopes, here those of the friction and of the controlled damper's
-    largest damping.
+    For :func:`seatmoo.simulation._kernel.stiffness.eigenvalue_bound` only (the integrator
+    takes the damper's force from the controller's law): the spring, the bumpers and the
+    friction, with no damper, or for the orifice valve the larger of its two orifices'
+    coefficients (a damper at least as steep as either).
     """
+    dB, tB, dA, tA = 0.0, 0.0, 0.0, 0.0
+    if kind == VALVE:
+        dB = max(cp[P_SOFT], cp[P_HARD])
+        tB = max(cp[P_SOFT + 1], cp[P_HARD + 1])
+        dA = max(cp[P_SOFT + 2], cp[P_HARD + 2])
+        tA = max(cp[P_SOFT + 3], cp[P_HARD + 3])
     return (  # in the order of seatmoo.forces.COEFFICIENTS
         c[C_K], c[C_G1], c[C_G2], c[C_B1], c[C_B3],
-        c_lin, 0.0, c_lin, 0.0,  # lam_B, turb_B, lam_A, turb_A: a linear damper
+        dB, tB, dA, tA,  # lam_B, turb_B, lam_A, turb_A
         c[C_STRIBECK], c[C_INV_V_ST], c[C_F_C], c[C_INV_V_COUL],
     )  # fmt: skip
 
@@ -430,7 +439,7 @@ def run_controlled(C, rec, h, L, X, P, kind, CP, r0, f0, sos, i_start, band, ext
     lam = np.zeros(N)  # each row's eigenvalue bound, of its substeps per step
     for i in range(N):
         c = design_coefficients(X[i, 0], X[i, 1], X[i, 2], X[i, 3], P[i])
-        cz.append(_passive_free(c, 0.0))  # friction, spring and bumpers; the control apart
+        cz.append(_scanned(c, kind, CP[i]))
         lam_ctrl[i], lam_lag[i] = control_eigenvalue(kind, CP[i], 1.0 / P[i, 0])
         lam_rest = eigenvalue_bound(AT_REST, max(AT_REST, abs(r0[i])), cz[i], P[i, 0])
         lam[i] = max(lam_rest + lam_ctrl[i], lam_lag[i])
