@@ -6,10 +6,11 @@ On the paper preset (its 60 s record, its 20 kg seat, the Wk weighting):
 
 * the passive front is the paper grid's (15^4 designs, shipped with the package:
   :func:`seatmoo.problem.paper_grid_front`);
-* the fronts of the continuous skyhook, the hybrid, the MR damper (skyhook voltage) and
-  the active LQR seat, each by NSGA-II on :class:`seatmoo.control.problem
+* the fronts of the continuous skyhook, the hybrid, the MR damper (skyhook voltage), the
+  active LQR seat and the orifice valve, each by NSGA-II on :class:`seatmoo.control.problem
   .SemiActiveSeatProblem` (the passive ``d_s, delta, F_c`` and the controller's own
-  variables), SEAT and RS minimised;
+  variables), SEAT and RS minimised; the valve's search starts from the passive front
+  itself (a valve with one orifice is the passive damper);
 * their hypervolumes on one reference point, SEAT at the paper's strokes 36.8 mm and
   40 mm (the best design of each front within the stroke) with the damper's power;
 * the skyhook's sensitivity to its actuator lag (the selected 40 mm design with lags
@@ -44,8 +45,8 @@ from pymoo.indicators.hv import HV  # noqa: E402
 from pymoo.optimize import minimize  # noqa: E402
 
 import seatmoo  # noqa: E402
-from seatmoo.control import ActiveLQR, Hybrid, MRDamper, Skyhook  # noqa: E402
-from seatmoo.control.problem import SemiActiveSeatProblem  # noqa: E402
+from seatmoo.control import ActiveLQR, Hybrid, MRDamper, OrificeValve, Skyhook  # noqa: E402
+from seatmoo.control.problem import SemiActiveSeatProblem, passive_start  # noqa: E402
 from seatmoo.design import VARIABLES, DesignSpace  # noqa: E402
 from seatmoo.excitation import Excitation  # noqa: E402
 from seatmoo.presets import paper_excitation, paper_parameters  # noqa: E402
@@ -63,6 +64,7 @@ SYSTEMS = {
     "hybrid": Hybrid(),
     "MR": MRDamper(),
     "active": ActiveLQR(),
+    "valve": OrificeValve(),
 }
 #: Bounds of the controllers' variables where the study narrows the defaults
 #: (:data:`seatmoo.control.problem.CONTROL_BOUNDS`): the LQR weights where the seat is
@@ -117,6 +119,14 @@ def initial_population(problem, passive, n, rng):
     return X
 
 
+def initial_population_valve(problem, passive, n, rng):
+    """Every distinct point of the passive front as a valve with one orifice
+    (:func:`seatmoo.control.problem.passive_start`), then ``n`` designs of
+    :func:`initial_population`: the search's front holds the passive front."""
+    seeds = passive.drop_duplicates(["seat", "rs"])
+    return np.vstack([passive_start(problem, seeds), initial_population(problem, passive, n, rng)])
+
+
 def initial_population_passive(passive, n, problem):
     """The passive problem's start: the front's designs of 25-50 mm, then random ones."""
     rng = np.random.default_rng(0)
@@ -148,7 +158,8 @@ def run_front(name, control, args, passive, **problem_kw):
         **problem_kw,
     )  # fmt: skip
     t = time.perf_counter()
-    X0 = initial_population(problem, passive, args.pop, np.random.default_rng(args.seed))
+    start = initial_population_valve if name.startswith("valve") else initial_population
+    X0 = start(problem, passive, args.pop, np.random.default_rng(args.seed))
     keep = _Keep()
     minimize(problem, NSGA2(pop_size=args.pop, sampling=X0), ("n_gen", args.gen),
              seed=args.seed, callback=keep)  # fmt: skip
@@ -159,7 +170,7 @@ def run_front(name, control, args, passive, **problem_kw):
     table[["seat", "rs"]] = F[ok]
     table = table.drop_duplicates()
     front = non_dominated(table, ["seat", "rs"])
-    n = args.pop * args.gen
+    n = len(X0) + args.pop * (args.gen - 1)
     print(f"  {name}: {n} designs in {time.perf_counter() - t:.0f} s", flush=True)
     return problem, front.reset_index(drop=True)
 

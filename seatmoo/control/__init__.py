@@ -34,6 +34,7 @@ _LAZY = {
     "SemiActiveSeatProblem": "seatmoo.control.problem",
     "CONTROL_BOUNDS": "seatmoo.control.problem",
     "semi_active_grid": "seatmoo.control.problem",
+    "passive_start": "seatmoo.control.problem",
 }
 
 

@@ -559,7 +559,6 @@ class ActiveLQR(Controller):
             P_STROKE=self.stroke_max,
         )  # fmt: skip
 
-
     def design_row(self, x, p):
         from seatmoo.forces import C_K, design_coefficients
 

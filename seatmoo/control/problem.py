@@ -27,6 +27,7 @@ __all__ = [
     "POWER_OBJECTIVES",
     "FAILED_POWER",
     "semi_active_grid",
+    "passive_start",
 ]
 
 #: The passive variables a controlled seat keeps (its damper replaces the orifice).
@@ -435,3 +436,58 @@ def semi_active_grid(problem: SemiActiveSeatProblem, levels, *, chunk_size: int 
     table = pd.concat(parts, ignore_index=True)
     front = non_dominated(table[table["feasible"]], names)
     return table, front[[*problem.variables, *names]].reset_index(drop=True)
+
+
+def passive_start(problem: SemiActiveSeatProblem, designs):
+    """Rows of the problem's variables that reproduce passive seats, to start a search.
+
+    For a controller that contains the passive orifice damper as one of its settings
+    (:class:`seatmoo.control.OrificeValve` with ``d_soft == d_hard == d_o``), each passive
+    design ``(d_s, delta, d_o, F_c)`` becomes the controlled seat with the same force
+    laws. Started from a passive front (``sampling=`` of a pymoo algorithm) and judged on
+    every design it evaluated, a search's front then holds the passive front, to the two
+    integrators' agreement (SEAT and RS within 4e-5 on the paper record,
+    ``tests/simulation/test_control.py``), and can only add to it.
+
+    Parameters
+    ----------
+    problem : SemiActiveSeatProblem
+        A problem on an :class:`~seatmoo.control.OrificeValve`.
+    designs : array_like, shape (N, 4), or pandas.DataFrame
+        Passive designs (the columns ``d_s, delta, d_o, F_c`` of a frame, or rows in that
+        order [m, m, m, N]); duplicates are dropped.
+
+    Returns
+    -------
+    ndarray, shape (M, problem.n_var)
+        The rows, clipped to the problem's bounds.
+
+    Raises
+    ------
+    ValueError
+        If the problem's controller cannot reproduce the orifice damper (the linear
+        dampers of the skyhook family, the MR damper and the active seat cannot), or the
+        designs are not (N, 4).
+    """
+    from seatmoo.control.controllers import OrificeValve
+    from seatmoo.design import VARIABLES
+
+    if not isinstance(problem, SemiActiveSeatProblem):
+        raise TypeError(f"problem must be a SemiActiveSeatProblem, got {type(problem).__name__}")
+    if not isinstance(problem.control, OrificeValve):
+        raise ValueError(
+            f"{problem.control.name} cannot reproduce the passive orifice damper (its force "
+            "is not the orifice law at any setting): only an OrificeValve problem starts "
+            "from passive designs"
+        )
+    if hasattr(designs, "columns"):
+        D = designs[list(VARIABLES)].to_numpy(dtype=np.float64)
+    else:
+        D = np.atleast_2d(np.asarray(designs, dtype=np.float64))
+    if D.ndim != 2 or D.shape[1] != 4:
+        raise ValueError(f"designs must be (N, 4) rows of {list(VARIABLES)}, got {D.shape}")
+    values = {"d_s": D[:, 0], "delta": D[:, 1], "F_c": D[:, 3], "d_soft": D[:, 2],
+              "d_hard": D[:, 2]}  # fmt: skip
+    X = np.column_stack([values[v] for v in problem.variables])
+    X = np.unique(X, axis=0)
+    return np.clip(X, problem.xl, problem.xu)

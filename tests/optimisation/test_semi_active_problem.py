@@ -143,3 +143,53 @@ def test_scenarios_aggregate_each_design(record):
     assert p.config()["scenarios"] == scenarios.to_config()
     with pytest.raises(ValueError, match="either scenarios"):
         SemiActiveSeatProblem(Skyhook(), record, scenarios=scenarios)
+
+
+# ------------------------------------------------- a controller that holds the passive seat
+def _hypervolume(F, ref):
+    from pymoo.indicators.hv import HV
+
+    F = F[np.isfinite(F).all(axis=1) & (F < ref).all(axis=1)]
+    return float(HV(ref_point=ref)(F))
+
+
+def test_valve_front_holds_the_passive_front(record):
+    # the issue's criterion: where the controller can reproduce the passive damper, the
+    # semi-active front is at least as good as the passive one on the same reference
+    # point. The passive front of a 3^4 grid on the 4 s record; the valve's NSGA-II
+    # starts from it (passive_start) and its front is taken over every design evaluated.
+    from pymoo.algorithms.moo.nsga2 import NSGA2
+    from pymoo.optimize import minimize
+
+    from seatmoo.control import OrificeValve
+    from seatmoo.control.problem import passive_start
+    from seatmoo.grid import full_factorial
+    from seatmoo.results import non_dominated
+
+    params = SeatParameters()
+    grid = full_factorial(3, record, params, progress=False, n_jobs=1).table
+    grid = grid[grid.status == "ok"]
+    passive = non_dominated(grid, ["seat", "rs"])
+    problem = SemiActiveSeatProblem(
+        OrificeValve(), record, params, objectives=("seat", "rs"), n_jobs=1
+    )
+    X0 = passive_start(problem, passive)
+    F0 = problem.evaluate(X0)
+    # each seed is its passive design: SEAT and RS within 1e-3 (the two integrators'
+    # accuracy against the reference, 0.06 % and 0.5 %)
+    P = passive.drop_duplicates(["d_s", "delta", "d_o", "F_c"])[["seat", "rs"]].to_numpy()
+    assert len(F0) == len(P)
+    np.testing.assert_allclose(np.sort(F0[:, 0]), np.sort(P[:, 0]), rtol=1e-3)
+    np.testing.assert_allclose(np.sort(F0[:, 1]), np.sort(P[:, 1]), rtol=1e-3)
+    res = minimize(problem, NSGA2(pop_size=8, sampling=X0), ("n_gen", 3), seed=1,
+                   save_history=True)  # fmt: skip
+    F = np.vstack([F0, *[h.off.get("F") for h in res.history if h.off is not None]])
+    ref = np.array([1.2, 0.08])
+    hv_passive = _hypervolume(passive[["seat", "rs"]].to_numpy(), ref)
+    hv_valve = _hypervolume(F, ref)
+    # at least the passive hypervolume, less the integrators' agreement (1e-3 of SEAT and
+    # RS moves the hypervolume by at most about 2e-3 of itself)
+    assert hv_valve >= hv_passive * (1 - 2e-3)
+    # and not by luck: a skyhook problem cannot start from the passive designs
+    with pytest.raises(ValueError, match="cannot reproduce the passive orifice damper"):
+        passive_start(SemiActiveSeatProblem(Skyhook(), record, params), passive)
