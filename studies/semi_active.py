@@ -17,8 +17,8 @@ On the paper preset (its 60 s record, its 20 kg seat, the Wk weighting):
   of 0 to 100 ms);
 * the transmissibility of the selected 40 mm designs on cosine records, 0.5-10 Hz;
 * a low-friction seat (``F_c = 2 N``, below the paper's 12 N bound) at the springs of
-  the passive front: the passive orifice against the skyhook on grids, to show what the
-  friction leaves to the damper;
+  the passive front: the passive orifice against the skyhook and the valve on grids, to
+  show what the friction leaves to the damper;
 * with ``--robust``: the passive and the skyhook fronts over the ECE R44 group I children
   (3 masses, one record), mean SEAT and worst RS, on 20 s of the paper's spectrum.
 
@@ -209,12 +209,14 @@ def transmissibility(design, control, params):
 
 
 def low_friction(passive, params, record, n_jobs, F_c=2.0):
-    """Passive orifice vs skyhook at 2 N of friction, on the springs of the passive front.
+    """Passive orifice vs skyhook and valve at 2 N of friction, on the passive front's springs.
 
     Five springs (``d_s, delta`` of the passive front's designs of 30-45 mm); for each,
-    16 orifices (1-5 mm) and 5 x 3 x 3 skyhook settings (c_sky 0-800, c_min 0-20, c_max
-    100-1500 N s/m). The table holds every design with ``system``, SEAT, RS and the
-    skyhook's power (NaN for the passive seat).
+    16 orifices (1-5 mm), 5 x 3 x 3 skyhook settings (c_sky 0-800, c_min 0-20, c_max
+    100-1500 N s/m) and the valve on every pair of those orifices (``d_o`` open,
+    ``d_hard`` closed: the pairs of one orifice are the passive seat). The table holds
+    every design with ``system``, SEAT, RS and the controlled damper's power (NaN for the
+    passive seat).
     """
     space = DesignSpace((0.5e-3, -15e-3, 0.5e-3, 1.0), (3e-3, 5e-3, 5e-3, 50.0))
     near = passive[(passive.rs > 0.030) & (passive.rs < 0.045)]
@@ -236,8 +238,16 @@ def low_friction(passive, params, record, n_jobs, F_c=2.0):
         t = seatmoo.simulate(Xc, record, params, space=space, n_jobs=n_jobs, control=ctrls)
         t["system"] = "skyhook"
         rows.append(t)
+        # the valve on the same orifices, open and closed: its diagonal is the passive seat
+        valves = [OrificeValve(d_soft=a, d_hard=b) for a in d_o for b in d_o]
+        Xv = np.repeat(X[:1], len(valves), axis=0)
+        t = seatmoo.simulate(Xv, record, params, space=space, n_jobs=n_jobs, control=valves)
+        t["system"] = "valve"
+        t["d_o"] = [v.d_soft for v in valves]
+        t["d_hard"] = [v.d_hard for v in valves]
+        rows.append(t)
     table = pd.concat(rows, ignore_index=True)
-    return table[table.status == "ok"][["system", *VARIABLES, "seat", "rs", "power"]]
+    return table[table.status == "ok"][["system", *VARIABLES, "d_hard", "seat", "rs", "power"]]
 
 
 def main(argv=None):
@@ -360,11 +370,13 @@ def main(argv=None):
     for name, front in fronts.items():
         f = front.sort_values("rs")
         style = {"passive": "-k", "passive NSGA-II": "--k"}.get(name, "-o")
-        ax.plot(f.rs * 1e3, f.seat, style, ms=3, lw=1, label=name)
+        # the passive grid's front on top: the valve's front lies on it where it holds it
+        top = {"zorder": 5, "lw": 1.5} if name == "passive" else {"lw": 1}
+        ax.plot(f.rs * 1e3, f.seat, style, ms=3, label=name, **top)
     for stroke in STROKES:
         ax.axvline(stroke * 1e3, color="0.6", ls=":", lw=1)
     ax.set(xlabel="RS [mm]", ylabel="SEAT [-]", title="Fronts on the paper preset",
-           xlim=(15, 80), ylim=(0.3, 1.2))  # fmt: skip
+           xlim=(15, 60), ylim=(0.4, 0.9))  # fmt: skip
     ax.grid(True, alpha=0.3)
     ax.legend()
     fig.savefig(out / "fronts.png", dpi=130)

@@ -67,6 +67,7 @@ __all__ = [
     "MRDamper",
     "ActiveLQR",
     "OrificeValve",
+    "lqr_gains",
     "DEFAULT_TAU",
     "DEFAULT_F_HP",
     "DEFAULT_MR_SCALE",
@@ -131,10 +132,47 @@ class Controller:
         """The parameter row of the compiled laws (:data:`seatmoo.control.laws.N_CONTROL`)."""
         raise NotImplementedError
 
+    @classmethod
+    def rows(cls, items, X, P) -> np.ndarray:
+        """The parameter rows of many controllers of this class, one per design.
+
+        :meth:`design_row` row by row, unless a class computes them as a batch
+        (:class:`ActiveLQR` solves its Riccati equations together).
+
+        Parameters
+        ----------
+        items : sequence of Controller
+            One controller of this class per design.
+        X : ndarray, shape (N, 4)
+            The designs ``(d_s, delta, d_o, F_c)``.
+        P : ndarray, shape (N, n_parameters)
+            Their constants (:meth:`seatmoo.parameters.SeatParameters.as_array`).
+
+        Returns
+        -------
+        ndarray, shape (N, N_CONTROL)
+            The rows of the compiled laws.
+        """
+        return np.array([c.design_row(x, p) for c, x, p in zip(items, X, P, strict=True)])
+
     def design_row(self, x, p) -> np.ndarray:
-        """The parameter row for one design ``x`` (d_s, delta, d_o, F_c) with constants
-        ``p`` (:meth:`seatmoo.parameters.SeatParameters.as_array`): :meth:`as_array`,
-        unless the law needs the design (:class:`ActiveLQR`, :class:`OrificeValve`)."""
+        """The parameter row of the compiled laws for one design.
+
+        :meth:`as_array`, unless the law needs the design (:class:`ActiveLQR`: the spring
+        rate and the mass; :class:`OrificeValve`: the orifices' coefficients).
+
+        Parameters
+        ----------
+        x : ndarray, shape (4,)
+            The design ``(d_s, delta, d_o, F_c)``.
+        p : ndarray
+            Its constants (:meth:`seatmoo.parameters.SeatParameters.as_array`).
+
+        Returns
+        -------
+        ndarray, shape (N_CONTROL,)
+            The row.
+        """
         return self.as_array()
 
     def _row(self, **values):
@@ -440,6 +478,83 @@ class MRDamper(Controller):
         )  # fmt: skip
 
 
+def lqr_gains(k, m, c_min, q_r, q_v, f_hp):
+    """LQR gains ``K`` (N, 3) of many linearised seats at once (see :class:`ActiveLQR`).
+
+    The stabilising solution of each continuous algebraic Riccati equation from the
+    stable invariant subspace of its Hamiltonian matrix (the eigenvector method; the
+    cross term between state and force eliminated first), all designs in one stacked
+    eigen-decomposition: about 20 us a design, against 2 ms for
+    :func:`scipy.linalg.solve_continuous_are` one design at a time, which the tests
+    compare it with (to 1e-10 of the gains' size). A design whose Hamiltonian has an
+    eigenvalue on the imaginary axis (no stabilising solution, e.g. ``q_r = q_v = 0``
+    with ``c_min = 0``) is handed to scipy, which refuses it as before.
+
+    Parameters
+    ----------
+    k, m, c_min, q_r, q_v, f_hp : array_like, shape (N,)
+        Spring rate [N/m], mass [kg], passive damping [N s/m], weights [1/s^4], [1/s^2]
+        and the base-velocity integrator's corner [Hz], one per design.
+
+    Returns
+    -------
+    ndarray, shape (N, 3)
+        ``K`` on ``(r, v, v_b)`` [N/m, N s/m, N s/m]; the command is ``F = -K x``.
+    """
+    k, m, c_min, q_r, q_v, f_hp = (
+        np.atleast_1d(np.asarray(a, dtype=np.float64)) for a in (k, m, c_min, q_r, q_v, f_hp)
+    )
+    n = k.shape[0]
+    w_hp = 2 * math.pi * f_hp
+    # x = (r, v, v_b), force F against the motion: x' = A x + B F, a_s = Cs x + D F; the
+    # cost a_s^2 + q_r r^2 + q_v (v + v_b)^2 is x'Qx + 2 x'S F + R F^2 with Q = Cs'Cs + W,
+    # S = Cs' D, R = D^2; eliminating S leaves A - B S'/R and the weights W alone
+    A = np.zeros((n, 3, 3))
+    A[:, 0, 1] = 1.0
+    A[:, 1, 0] = -k / m
+    A[:, 1, 1] = -c_min / m
+    A[:, 2, 2] = -w_hp
+    B = np.zeros((n, 3))
+    B[:, 1] = -1.0 / m
+    Cs = np.zeros((n, 3))
+    Cs[:, 0], Cs[:, 1] = -k / m, -c_min / m
+    D = -1.0 / m
+    R = D * D
+    S = Cs * D[:, None]
+    W = np.zeros((n, 3, 3))
+    W[:, 0, 0] = q_r
+    W[:, 1, 1] = W[:, 2, 2] = W[:, 1, 2] = W[:, 2, 1] = q_v
+    Ab = A - B[:, :, None] * S[:, None, :] / R[:, None, None]
+    G = B[:, :, None] * B[:, None, :] / R[:, None, None]
+    H = np.zeros((n, 6, 6))
+    H[:, :3, :3] = Ab
+    H[:, :3, 3:] = -G
+    H[:, 3:, :3] = -W
+    H[:, 3:, 3:] = -np.transpose(Ab, (0, 2, 1))
+    lam, V = np.linalg.eig(H)
+    order = np.argsort(lam.real, axis=1)[:, :3]
+    stable = np.take_along_axis(lam.real, order, axis=1)
+    scale = np.abs(lam).max(axis=1)
+    ok = (stable < -1e-9 * scale[:, None]).all(axis=1)
+    U = np.take_along_axis(V, order[:, None, :], axis=2)
+    U1, U2 = U[:, :3, :], U[:, 3:, :]
+    K = np.empty((n, 3))
+    good = np.flatnonzero(ok)
+    if len(good):
+        # P = U2 U1^-1, solved as U1' P' = U2'; symmetric and real up to rounding
+        Pt = np.linalg.solve(np.transpose(U1[good], (0, 2, 1)), np.transpose(U2[good], (0, 2, 1)))
+        Pm = np.real(np.transpose(Pt, (0, 2, 1)))
+        Pm = 0.5 * (Pm + np.transpose(Pm, (0, 2, 1)))
+        K[good] = (np.einsum("ni,nij->nj", B[good], Pm) + S[good]) / R[good, None]
+    for i in np.flatnonzero(~ok):
+        from scipy.linalg import solve_continuous_are
+
+        Q = Cs[i, :, None] * Cs[i, None, :] + W[i]
+        P_i = solve_continuous_are(A[i], B[i, :, None], Q, np.array([[R[i]]]), s=S[i, :, None])
+        K[i] = (B[i] @ P_i + S[i]) / R[i]
+    return K
+
+
 @dataclass(frozen=True)
 class ActiveLQR(Controller):
     """An active force from an LQR design on the linearised seat, limited in force and stroke.
@@ -515,20 +630,25 @@ class ActiveLQR(Controller):
         ndarray, shape (3,)
             ``K`` in [N/m, N s/m, N s/m]; the command is ``F = -K x``.
         """
-        from scipy.linalg import solve_continuous_are
+        return lqr_gains([k], [m], [self.c_min], [self.q_r], [self.q_v], [self.f_hp])[0]
 
-        w_hp = 2 * math.pi * self.f_hp
-        A = np.array([[0.0, 1.0, 0.0], [-k / m, -self.c_min / m, 0.0], [0.0, 0.0, -w_hp]])
-        B = np.array([[0.0], [-1.0 / m], [0.0]])
-        Cs = np.array([[-k / m, -self.c_min / m, 0.0]])  # a_s = Cs x + D F
-        D = -1.0 / m
-        Q = Cs.T @ Cs + np.diag([self.q_r, self.q_v, self.q_v])
-        Q[1, 2] += self.q_v  # q_v (v + v_b)^2
-        Q[2, 1] += self.q_v
-        R = np.array([[D * D]])
-        S = Cs.T * D
-        P = solve_continuous_are(A, B, Q, R, s=S)
-        return (np.linalg.solve(R, B.T @ P + S.T)).ravel()
+    @classmethod
+    def rows(cls, items, X, P):
+        from seatmoo.forces import C_K, design_coefficients
+
+        k = [design_coefficients(*x, p)[C_K] for x, p in zip(X, P, strict=True)]
+        fields = {f: [getattr(c, f) for c in items] for f in ("c_min", "q_r", "q_v", "f_hp")}
+        K = lqr_gains(k, P[:, 0], **fields)
+        return np.array([c._gain_row(Ki) for c, Ki in zip(items, K, strict=True)])
+
+    rows.__func__.__doc__ = Controller.rows.__doc__
+
+    def _gain_row(self, K):
+        return self._row(
+            P_C_MIN=self.c_min, P_TAU=self.tau, P_OMEGA_HP=2 * math.pi * self.f_hp,
+            P_K_R=-K[0], P_K_V=-K[1], P_K_VB=-K[2], P_F_MAX=self.f_max,
+            P_STROKE=self.stroke_max,
+        )  # fmt: skip
 
     def as_array(self, k=None, m=None):
         """The parameter row; the gains need the design's spring rate and mass.
@@ -552,17 +672,12 @@ class ActiveLQR(Controller):
         """
         if k is None or m is None:
             raise ValueError("ActiveLQR's row needs the design's spring rate k and mass m")
-        K = self.gains(k, m)
-        return self._row(
-            P_C_MIN=self.c_min, P_TAU=self.tau, P_OMEGA_HP=2 * math.pi * self.f_hp,
-            P_K_R=-K[0], P_K_V=-K[1], P_K_VB=-K[2], P_F_MAX=self.f_max,
-            P_STROKE=self.stroke_max,
-        )  # fmt: skip
+        return self._gain_row(self.gains(k, m))
 
     def design_row(self, x, p):
-        from seatmoo.forces import C_K, design_coefficients
+        return self.rows([self], np.atleast_2d(x), np.atleast_2d(p))[0]
 
-        return self.as_array(design_coefficients(x[0], x[1], x[2], x[3], p)[C_K], p[0])
+    design_row.__doc__ = Controller.design_row.__doc__
 
 
 #: Orifice diameters an :class:`OrificeValve` accepts [m]: 0.1 to 20 mm.
@@ -624,6 +739,8 @@ class OrificeValve(Controller):
             c = design_coefficients(x[0], x[1], d, x[3], p)
             row[start : start + 4] = c[C_LAM_B], c[C_TURB_B], c[C_LAM_A], c[C_TURB_A]
         return row
+
+    design_row.__doc__ = Controller.design_row.__doc__
 
 
 def _mr_loop(t_end, fs, amplitude, frequency, voltage, force_scale=1.0, substeps=64):

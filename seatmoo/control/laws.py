@@ -337,16 +337,6 @@ def control_eigenvalue(kind, cp, inv_m):
     else:
         lam += cp[P_C_MAX] * inv_m
     return lam, lag
-    if cp[P_TAU] > 0.0:
-        lam += 1.0 / cp[P_TAU]
-    if kind == LQR:
-        lam += (abs(cp[P_K_V]) + cp[P_C_MIN]) * inv_m + math.sqrt(abs(cp[P_K_R]) * inv_m)
-        lam += abs(cp[P_K_VB]) * inv_m
-    elif cp[P_MODE] == MODE_IDEAL:
-        lam += (cp[P_C_MIN] + cp[P_GAIN]) * inv_m
-    else:
-        lam += cp[P_C_MAX] * inv_m
-    return lam
 
 
 @njit(cache=True, nogil=True)

@@ -74,8 +74,8 @@ def control_rows(control, X, P):
     items = _as_controllers(control, n)
     kind = items[0].kind if items else 0
     rows = np.zeros((n, N_CONTROL))
-    for i, c in enumerate(items):
-        rows[i] = c.design_row(X[i], P[i])
+    if items:
+        rows[:] = type(items[0]).rows(items, X, P)
     return kind, rows
 
 

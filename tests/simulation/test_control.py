@@ -365,3 +365,37 @@ def test_control_refusals(short_record):
     slow = Excitation.from_array(short_record.acceleration[::2], 100.0)
     with pytest.raises(NotImplementedError, match="200 Hz"):
         seatmoo.simulate(x, slow, control=Skyhook())
+
+
+def test_lqr_gains_against_scipy():
+    # the batched Hamiltonian-eigenvector solution against scipy's Schur-based CARE
+    # solver on matrices built here from the model (a_s^2 + q_r r^2 + q_v v_s^2, the
+    # force against the motion): to 1e-9 of the gains' size (measured: 2e-13; the
+    # eigenvector method loses a few digits more than Schur on ill-scaled problems)
+    from scipy.linalg import solve_continuous_are
+
+    from seatmoo.control.controllers import lqr_gains
+
+    rng = np.random.default_rng(4)
+    n = 40
+    k = 10 ** rng.uniform(2.5, 5.0, n)
+    m = rng.uniform(8.0, 40.0, n)
+    c_min = rng.choice([0.0, 20.0, 100.0], n)
+    q_r = 10 ** rng.uniform(1.0, 6.0, n)
+    q_v = rng.choice([0.0, 10.0, 2e3], n)
+    f_hp = rng.uniform(0.02, 0.2, n)
+    K = lqr_gains(k, m, c_min, q_r, q_v, f_hp)
+    for i in range(n):
+        w = 2 * math.pi * f_hp[i]
+        A = np.array([[0, 1, 0], [-k[i] / m[i], -c_min[i] / m[i], 0], [0, 0, -w]])
+        B = np.array([[0.0], [-1.0 / m[i]], [0.0]])
+        Cs = np.array([[-k[i] / m[i], -c_min[i] / m[i], 0.0]])
+        D = -1.0 / m[i]
+        Q = Cs.T @ Cs + np.array([[q_r[i], 0, 0], [0, q_v[i], q_v[i]], [0, q_v[i], q_v[i]]])
+        P = solve_continuous_are(A, B, Q, np.array([[D * D]]), s=Cs.T * D)
+        expected = ((B.T @ P + Cs * D) / (D * D)).ravel()
+        np.testing.assert_allclose(K[i], expected, rtol=0, atol=1e-9 * np.abs(expected).max())
+    # the one-design form is the batch's
+    c = ActiveLQR(q_r=q_r[0], q_v=q_v[0], c_min=c_min[0], f_hp=f_hp[0])
+    np.testing.assert_array_equal(c.gains(k[0], m[0]), lqr_gains(*[[a[0]] for a in (
+        k, m, c_min, q_r, q_v, f_hp)])[0])  # fmt: skip

@@ -80,7 +80,7 @@ from seatmoo.simulation._kernel.integrator import (
     turning_point,
 )
 from seatmoo.simulation._kernel.interpolant import MIDPOINT
-from seatmoo.simulation._kernel.lanes import lane_base, pick4
+from seatmoo.simulation._kernel.lanes import lane_bases4, pick4
 from seatmoo.simulation._kernel.stiffness import (
     AT_REST,
     eigenvalue_bound,
@@ -313,12 +313,7 @@ def _run_group(Cs, h, L, c, m, r0, f0, kind, cps, sos, i_start, n, lam, lam_ctrl
         dt = (Hk / max(n0, 1), Hk / max(n1, 1), Hk / max(n2, 1), Hk / max(n3, 1))
         hdt = (0.5 * dt[0], 0.5 * dt[1], 0.5 * dt[2], 0.5 * dt[3])
         for j in range(max(max(n0, n1), max(n2, n3))):
-            m0, e0 = lane_base(C0, i0, j, n0, span, L, half, mid_col)
-            m1, e1 = lane_base(C1, i0, j, n1, span, L, half, mid_col)
-            m2, e2 = lane_base(C2, i0, j, n2, span, L, half, mid_col)
-            m3, e3 = lane_base(C3, i0, j, n3, span, L, half, mid_col)
-            am = (m0, m1, m2, m3)
-            a1 = (e0, e1, e2, e3)
+            am, a1 = lane_bases4(Cs, i0, j, (n0, n1, n2, n3), span, L, half, mid_col)
             K2 = _stage4(X, K1, hdt, kind, cps, am, c, inv_m, f0)
             K3 = _stage4(X, K2, hdt, kind, cps, am, c, inv_m, f0)
             K4 = _stage4(X, K3, dt, kind, cps, a1, c, inv_m, f0)

@@ -77,7 +77,7 @@ from seatmoo.simulation._kernel.lanes import (
     body4,
     combine4,
     forces4,
-    lane_base,
+    lane_bases4,
     mode4,
     pan4,
     pick4,
@@ -356,12 +356,7 @@ def _advance(
         dt = (dts[0], dts[1], dts[2], dts[3])
         hdt = (0.5 * dts[0], 0.5 * dts[1], 0.5 * dts[2], 0.5 * dts[3])
         for j in range(max(max(k0, k1), max(k2, k3))):
-            b0, e0 = lane_base(C0, i0, j, k0, span, L, half, mid_col)
-            b1, e1 = lane_base(C1, i0, j, k1, span, L, half, mid_col)
-            b2, e2 = lane_base(C2, i0, j, k2, span, L, half, mid_col)
-            b3, e3 = lane_base(C3, i0, j, k3, span, L, half, mid_col)
-            am = (b0, b1, b2, b3)
-            a1 = (e0, e1, e2, e3)
+            am, a1 = lane_bases4(Cs, i0, j, (k0, k1, k2, k3), span, L, half, mid_col)
             k1v = sub4(A, a0)  # for the rigid mass the bits of -a0 - F/m
             if B is None:
                 k2r, k2v = stage4(r, v, v, k1v, hdt, am, c, inv_m, f0)

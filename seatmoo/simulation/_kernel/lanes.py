@@ -164,3 +164,14 @@ def lane_base(C, i0, j, k, span, L, half, mid_col):
     if k == 1 and span == L:  # one substep a step: tabulated values
         return C[i0 + half, mid_col], C[i0 + L, 0]
     return refined_base(C, i0, j, k, span)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def lane_bases4(Cs, i0, j, ks, span, L, half, mid_col):
+    """:func:`lane_base` of the four lanes (records ``Cs``, substep counts ``ks``): the
+    base accelerations at the middle and at the end of each lane's substep ``j``."""
+    m0, e0 = lane_base(Cs[0], i0, j, ks[0], span, L, half, mid_col)
+    m1, e1 = lane_base(Cs[1], i0, j, ks[1], span, L, half, mid_col)
+    m2, e2 = lane_base(Cs[2], i0, j, ks[2], span, L, half, mid_col)
+    m3, e3 = lane_base(Cs[3], i0, j, ks[3], span, L, half, mid_col)
+    return (m0, m1, m2, m3), (e0, e1, e2, e3)
