@@ -21,7 +21,8 @@ substeps: the lanes advance in lockstep, their eight friction exponentials at a 
 evaluated as two 4-lane vectors (:func:`seatmoo.simulation._kernel.exp.exp4`), and a lane
 that needs fewer substeps in a step keeps its state through the others' (each lane does
 exactly the operations it would do alone). The rates at a substep's end serve as the
-next substep's first stage (four evaluations a substep). The substeps per step come
+next substep's first stage (four evaluations a substep, in one loop: the law is compiled
+into it once). The substeps per step come
 from one eigenvalue bound, not from counts added; an on-off law takes
 :data:`N_SWITCH` substeps in a step where it may switch. The
 pan's acceleration is weighted at the step ends, the stroke extremes taken at the step
@@ -151,34 +152,6 @@ def _rates4(kind, cps, Y, a_t, c, inv_m, f0):
     k3, A3 = _lane_rates(kind, cps[3], y3, a_t[3],
                          _passive_force(y3[0], y3[1], c[3], f0[3], e3, g3), inv_m[3])  # fmt: skip
     return (k0, k1, k2, k3), (A0, A1, A2, A3)
-
-
-@njit(cache=True, nogil=True, inline="always")
-def _stage4(X, K, frac, kind, cps, a_t, c, inv_m, f0):
-    """Rates of four lanes at ``x + frac k`` (``frac`` per lane)."""
-    Y = (
-        _axpy(X[0], frac[0], K[0]),
-        _axpy(X[1], frac[1], K[1]),
-        _axpy(X[2], frac[2], K[2]),
-        _axpy(X[3], frac[3], K[3]),
-    )
-    return _rates4(kind, cps, Y, a_t, c, inv_m, f0)[0]
-
-
-@njit(cache=True, nogil=True, inline="always")
-def _rk4(x, dt, k1, k2, k3, k4):
-    """The RK4 combination of the eight states."""
-    w = dt / 6.0
-    return (
-        x[0] + w * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0]),
-        x[1] + w * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1]),
-        x[2] + w * (k1[2] + 2.0 * k2[2] + 2.0 * k3[2] + k4[2]),
-        x[3] + w * (k1[3] + 2.0 * k2[3] + 2.0 * k3[3] + k4[3]),
-        x[4] + w * (k1[4] + 2.0 * k2[4] + 2.0 * k3[4] + k4[4]),
-        x[5] + w * (k1[5] + 2.0 * k2[5] + 2.0 * k3[5] + k4[5]),
-        x[6] + w * (k1[6] + 2.0 * k2[6] + 2.0 * k3[6] + k4[6]),
-        x[7] + w * (k1[7] + 2.0 * k2[7] + 2.0 * k3[7] + k4[7]),
-    )
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -314,16 +287,32 @@ def _run_group(Cs, h, L, c, m, r0, f0, kind, cps, sos, i_start, n, lam, lam_ctrl
         hdt = (0.5 * dt[0], 0.5 * dt[1], 0.5 * dt[2], 0.5 * dt[3])
         for j in range(max(max(n0, n1), max(n2, n3))):
             am, a1 = lane_bases4(Cs, i0, j, (n0, n1, n2, n3), span, L, half, mid_col)
-            K2 = _stage4(X, K1, hdt, kind, cps, am, c, inv_m, f0)
-            K3 = _stage4(X, K2, hdt, kind, cps, am, c, inv_m, f0)
-            K4 = _stage4(X, K3, dt, kind, cps, a1, c, inv_m, f0)
-            XN = (
-                _rk4(X[0], dt[0], K1[0], K2[0], K3[0], K4[0]),
-                _rk4(X[1], dt[1], K1[1], K2[1], K3[1], K4[1]),
-                _rk4(X[2], dt[2], K1[2], K2[2], K3[2], K4[2]),
-                _rk4(X[3], dt[3], K1[3], K2[3], K3[3], K4[3]),
-            )
-            KN, AN = _rates4(kind, cps, XN, a1, c, inv_m, f0)  # the next substep's k1
+            # the stages k2, k3, k4 and then the rates at the new state (the next
+            # substep's k1) in one loop, so that the law is compiled into it once; the
+            # RK4 sum k1 + 2 k2 + 2 k3 + k4 accumulated in its order (the same bits)
+            Kp, S, Y, AN = K1, K1, X, A
+            for s in range(4):
+                if s < 3:
+                    frac = hdt if s < 2 else dt
+                    Y = (
+                        _axpy(X[0], frac[0], Kp[0]),
+                        _axpy(X[1], frac[1], Kp[1]),
+                        _axpy(X[2], frac[2], Kp[2]),
+                        _axpy(X[3], frac[3], Kp[3]),
+                    )
+                else:
+                    Y = (
+                        _axpy(X[0], dt[0] / 6.0, S[0]),
+                        _axpy(X[1], dt[1] / 6.0, S[1]),
+                        _axpy(X[2], dt[2] / 6.0, S[2]),
+                        _axpy(X[3], dt[3] / 6.0, S[3]),
+                    )
+                Kp, AN = _rates4(kind, cps, Y, am if s < 2 else a1, c, inv_m, f0)
+                if s < 3:
+                    w = 2.0 if s < 2 else 1.0
+                    S = (_axpy(S[0], w, Kp[0]), _axpy(S[1], w, Kp[1]), _axpy(S[2], w, Kp[2]),
+                         _axpy(S[3], w, Kp[3]))  # fmt: skip
+            XN, KN = Y, Kp
             do = (j < n0, j < n1, j < n2, j < n3)
             if counted:
                 for q in range(GROUP):
