@@ -57,6 +57,7 @@ import pandas as pd
 
 from seatmoo._helpers import whole_number
 from seatmoo.design import VARIABLES, DesignSpace
+from seatmoo.metrics import DEFAULT_AGGREGATES
 from seatmoo.parallel import parallel_backend
 from seatmoo.progress import progress as progress_bar
 from seatmoo.results import non_dominated
@@ -259,8 +260,8 @@ def store_robust_grid(
     scenarios: ScenarioSet | None = None,
     *,
     levelling=None,
-    seat_aggregate="mean",
-    rs_aggregate="worst",
+    seat_aggregate=DEFAULT_AGGREGATES["seat"],
+    rs_aggregate=DEFAULT_AGGREGATES["rs"],
     chunk_size: int | None = None,
     n_jobs: int | None = None,
     progress: bool | None = True,
@@ -337,8 +338,8 @@ def robust_grid(
     scenarios: ScenarioSet | None = None,
     *,
     levelling=None,
-    seat_aggregate="mean",
-    rs_aggregate="worst",
+    seat_aggregate=DEFAULT_AGGREGATES["seat"],
+    rs_aggregate=DEFAULT_AGGREGATES["rs"],
     folder=None,
     store=None,
     chunk_size: int | None = None,

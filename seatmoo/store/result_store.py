@@ -18,6 +18,7 @@ import pandas as pd
 
 from seatmoo.design import DesignSpace
 from seatmoo.excitation.records import Excitation
+from seatmoo.metrics import DEFAULT_AGGREGATES
 from seatmoo.parameters import SeatParameters
 from seatmoo.store.access import STORE_ENV
 from seatmoo.store.compute import compute_grid, compute_nsga2
@@ -381,8 +382,8 @@ class ResultStore:
         scenarios=None,
         *,
         levelling=None,
-        seat_aggregate="mean",
-        rs_aggregate="worst",
+        seat_aggregate=DEFAULT_AGGREGATES["seat"],
+        rs_aggregate=DEFAULT_AGGREGATES["rs"],
         chunk_size: int | None = None,
         n_jobs: int | None = None,
         progress: bool | None = True,

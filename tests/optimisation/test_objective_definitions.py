@@ -129,3 +129,44 @@ def _literal_tables(module):
 )
 def test_no_second_table_of_objectives(module):
     assert _literal_tables(module) == []
+
+
+def _aggregate_defaults():
+    """``(where, parameter, default)`` of every ``seat_aggregate``/``rs_aggregate`` default
+    in the package's functions and methods, found by walking every module."""
+    import inspect
+    import pkgutil
+
+    import seatmoo
+
+    found = []
+    for info in pkgutil.walk_packages(seatmoo.__path__, prefix="seatmoo."):
+        module = importlib.import_module(info.name)
+        for name, obj in vars(module).items():
+            if getattr(obj, "__module__", None) != info.name:
+                continue
+            members = [(name, obj)]
+            if inspect.isclass(obj):
+                members += [(f"{name}.{m}", f) for m, f in vars(obj).items() if callable(f)]
+            for where, f in members:
+                try:
+                    params = inspect.signature(f).parameters
+                except (TypeError, ValueError):
+                    continue
+                for p in ("seat_aggregate", "rs_aggregate"):
+                    if p in params and params[p].default is not inspect.Parameter.empty:
+                        found.append((f"{info.name}.{where}", p, params[p].default))
+    return found
+
+
+def test_every_aggregate_default_is_the_objectives_own():
+    # one source of truth: a signature restating "mean"/"worst" would drift from the
+    # objective definitions; each default must be DEFAULT_AGGREGATES' (same label)
+    found = _aggregate_defaults()
+    assert len(found) >= 6  # RobustSeatProblem, robust_grid and the store's, at least
+    own = {
+        "seat_aggregate": Aggregate.coerce(metrics.DEFAULT_AGGREGATES["seat"]).label,
+        "rs_aggregate": Aggregate.coerce(metrics.DEFAULT_AGGREGATES["rs"]).label,
+    }
+    wrong = [(w, p, d) for w, p, d in found if Aggregate.coerce(d).label != own[p]]
+    assert wrong == []
