@@ -15,6 +15,16 @@ from hypothesis import settings
 settings.register_profile("seatmoo", derandomize=True, deadline=None, print_blob=True)
 settings.load_profile("seatmoo")
 
+# The longest tests first (measured: the site build takes 4-5 min, the 15^4 grid about one),
+# so that with pytest-xdist (CI: -n 2) a worker starts them at once while the other works
+# through the rest, instead of one worker finishing them alone at the end. Stable: the
+# order of the other tests is kept.
+LONGEST_FIRST = ("test_site_builds_with_warnings_as_errors", "test_full_grid_reproduces_headline")
+
+
+def pytest_collection_modifyitems(config, items):
+    items.sort(key=lambda item: getattr(item, "originalname", item.name) not in LONGEST_FIRST)
+
 
 def sine(amplitude, frequency, fs, duration):
     """Sampled sine ``amplitude * sin(2 pi frequency t)``, ``t = k / fs`` over ``duration``."""
