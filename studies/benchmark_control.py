@@ -17,7 +17,15 @@ import time
 import numpy as np
 
 import seatmoo
-from seatmoo.control import ActiveLQR, Groundhook, Hybrid, MRDamper, Skyhook, SkyhookADD
+from seatmoo.control import (
+    ActiveLQR,
+    Groundhook,
+    Hybrid,
+    MRDamper,
+    OrificeValve,
+    Skyhook,
+    SkyhookADD,
+)
 from seatmoo.design import DesignSpace
 from seatmoo.presets import paper_excitation
 
@@ -29,6 +37,7 @@ CONTROLLERS = {
     "SH-ADD": SkyhookADD(),
     "MR (skyhook voltage)": MRDamper(),
     "active LQR": ActiveLQR(),
+    "orifice valve": OrificeValve(),
 }
 
 
