@@ -487,8 +487,9 @@ def lqr_gains(k, m, c_min, q_r, q_v, f_hp):
     eigen-decomposition: about 20 us a design, against 2 ms for
     :func:`scipy.linalg.solve_continuous_are` one design at a time, which the tests
     compare it with (to 1e-10 of the gains' size). A design whose Hamiltonian has an
-    eigenvalue on the imaginary axis (no stabilising solution, e.g. ``q_r = q_v = 0``
-    with ``c_min = 0``) is handed to scipy, which refuses it as before.
+    eigenvalue on the imaginary axis is handed to scipy; one without a stabilising solution
+    is refused with a :class:`ValueError` naming the design (``ActiveLQR`` refuses the
+    case of ``q_r = q_v = 0`` when it is made).
 
     Parameters
     ----------
@@ -500,6 +501,11 @@ def lqr_gains(k, m, c_min, q_r, q_v, f_hp):
     -------
     ndarray, shape (N, 3)
         ``K`` on ``(r, v, v_b)`` [N/m, N s/m, N s/m]; the command is ``F = -K x``.
+
+    Raises
+    ------
+    ValueError
+        If a design's Riccati equation has no stabilising solution.
     """
     k, m, c_min, q_r, q_v, f_hp = (
         np.atleast_1d(np.asarray(a, dtype=np.float64)) for a in (k, m, c_min, q_r, q_v, f_hp)
@@ -550,7 +556,14 @@ def lqr_gains(k, m, c_min, q_r, q_v, f_hp):
         from scipy.linalg import solve_continuous_are
 
         Q = Cs[i, :, None] * Cs[i, None, :] + W[i]
-        P_i = solve_continuous_are(A[i], B[i, :, None], Q, np.array([[R[i]]]), s=S[i, :, None])
+        try:
+            P_i = solve_continuous_are(A[i], B[i, :, None], Q, np.array([[R[i]]]), s=S[i, :, None])
+        except np.linalg.LinAlgError as e:
+            raise ValueError(
+                f"no stabilising LQR gain for design {i} (k = {k[i]:g} N/m, m = {m[i]:g} "
+                f"kg, c_min = {c_min[i]:g} N s/m, q_r = {q_r[i]:g}, q_v = {q_v[i]:g}): "
+                f"{e}; give q_r > 0 or q_v > 0"
+            ) from None
         K[i] = (B[i] @ P_i + S[i]) / R[i]
     return K
 
@@ -613,6 +626,16 @@ class ActiveLQR(Controller):
             hint=" (for 20 mm give 0.02)",
         )  # fmt: skip
         _number("c_min", self.c_min, 0.0, _C_LIMIT, "N s/m")
+        if self.q_r == 0.0 and self.q_v == 0.0:
+            # the cost is the pan's acceleration alone: its optimum cancels the spring and
+            # the damping, the pan hangs still and the stroke drifts (the stroke's mode on
+            # the imaginary axis: no stabilising Riccati solution)
+            raise ValueError(
+                "ActiveLQR: q_r and q_v are both 0, so the cost weighs the pan's "
+                "acceleration alone and the best force lets the stroke drift (no "
+                "stabilising LQR solution); give q_r > 0 (the stroke's weight, e.g. 1e4 "
+                "1/s^4) or q_v > 0"
+            )
         _check_common(self, with_range=False)
 
     def gains(self, k, m):

@@ -61,6 +61,14 @@ CONTROL_BOUNDS = {
 }
 
 
+#: The stroke's LQR weight [1/s^4] taken at the corner ``q_r = q_v = 0`` of the bounds, where
+#: the cost weighs the pan's acceleration alone and has no stabilising solution
+#: (:class:`seatmoo.control.ActiveLQR` refuses it): a weight that holds the stroke
+#: without changing the gains otherwise (the stroke's gain moves by about 0.02 N/m on a
+#: 395 N/m spring).
+Q_R_FLOOR = 1e-6
+
+
 class SemiActiveSeatProblem(Problem):
     """Minimise the objectives of the child seat with a controlled damper.
 
@@ -123,7 +131,8 @@ class SemiActiveSeatProblem(Problem):
     :func:`seatmoo.nsga.run_nsga2` and a result store take as part of the run's
     identity. Where a row's ``c_max`` does not exceed its ``c_min`` the damper's range is empty;
     the row is evaluated with ``c_max = c_min + 1 N s/m`` (a nearly passive damper), so
-    every point of the box is a valid design. A failed simulation gets
+    every point of the box is a valid design; at the LQR weights' corner ``q_r = q_v = 0``
+    (no stabilising gain) the row takes ``q_r =`` :data:`Q_R_FLOOR`. A failed simulation gets
     :data:`seatmoo.metrics.FAILED_VALUES` (the powers' :data:`FAILED_POWER`).
     """
 
@@ -245,6 +254,8 @@ class SemiActiveSeatProblem(Problem):
             values = dict(zip(names, (float(v) for v in row), strict=True))
             if "c_max" in values and "c_min" in values:
                 values["c_max"] = max(values["c_max"], values["c_min"] + 1.0)
+            if "q_r" in values and values["q_r"] == 0.0 and values.get("q_v", 1.0) == 0.0:
+                values["q_r"] = Q_R_FLOOR  # the corner without an LQR solution
             controllers.append(self.control.replace(**values))
         return D, controllers
 

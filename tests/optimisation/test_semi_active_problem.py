@@ -51,6 +51,22 @@ def test_evaluation_is_the_simulation_of_its_designs(problem, record):
     np.testing.assert_array_equal(F, direct[["seat", "rs", "power"]].to_numpy())
 
 
+def test_lqr_corner_of_the_bounds_is_a_valid_design(record):
+    # q_r = q_v = 0 has no stabilising LQR gain (ActiveLQR refuses it): the problem's box
+    # keeps its corner, whose row takes the floor weight; the other rows are as given
+    from seatmoo.control import ActiveLQR
+    from seatmoo.control.problem import Q_R_FLOOR
+
+    p = SemiActiveSeatProblem(ActiveLQR(), record)
+    X = np.tile(0.5 * (p.xl + p.xu), (2, 1))
+    X[0, 3:] = 0.0  # the corner (q_r, q_v) = (0, 0)
+    _, controllers = p.designs(X)
+    assert (controllers[0].q_r, controllers[0].q_v) == (Q_R_FLOOR, 0.0)
+    assert (controllers[1].q_r, controllers[1].q_v) == (X[1, 3], X[1, 4])
+    F = p.evaluate(X)
+    assert np.isfinite(F).all()
+
+
 def test_refusals(record):
     with pytest.raises(TypeError, match="controller"):
         SemiActiveSeatProblem("skyhook", record)

@@ -347,11 +347,21 @@ def test_active_supplies_power(short_record):
         (lambda: MRDamper(command="x"), "command"),
         (lambda: ActiveLQR(stroke_max=20.0), "stroke_max"),
         (lambda: Groundhook(f_hp=0.0), "f_hp"),
+        (lambda: ActiveLQR(q_r=0.0, q_v=0.0), "q_r and q_v are both 0"),
     ],
 )
 def test_controllers_refuse_bad_values(make, match):
     with pytest.raises(ValueError, match=match):
         make()
+
+
+def test_lqr_gains_without_a_stabilising_solution_are_refused():
+    # no weight on the stroke or the pan's velocity: the cost is the pan's acceleration
+    # alone and the stroke's mode sits on the imaginary axis (scipy finds no solution)
+    from seatmoo.control.controllers import lqr_gains
+
+    with pytest.raises(ValueError, match="no stabilising LQR gain for design 1"):
+        lqr_gains([395.0] * 2, [20.0] * 2, [50.0] * 2, [1e4, 0.0], [10.0, 0.0], [0.05] * 2)
 
 
 def test_control_refusals(short_record):
