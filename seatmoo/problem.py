@@ -187,9 +187,10 @@ def check_problem_inputs(excitation, params, space, weighting, warmup, n_jobs):
 class SeatProblemBase(Problem):
     """The part the seat problems share: options, penalties, constraints, configuration.
 
-    :class:`SeatSuspensionProblem` and :class:`seatmoo.robust.problem.RobustSeatProblem`
-    derive from it, so that an option is checked once, with one message, and a failed
-    design is penalised and constrained the same way in both. Not built directly.
+    :class:`SeatSuspensionProblem`, :class:`seatmoo.robust.problem.RobustSeatProblem` and
+    :class:`seatmoo.control.problem.SemiActiveSeatProblem` derive from it, so that an
+    option is checked once, with one message, and a failed design is penalised and
+    constrained the same way in each. Not built directly.
 
     The options (``space``, ``weighting``, ``warmup``, ``n_jobs``, ``max_stroke``,
     ``failures``, ``objectives``, ``body``, ``levelling`` and the pymoo keywords of

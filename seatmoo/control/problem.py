@@ -19,6 +19,7 @@ from seatmoo.design import DesignSpace
 from seatmoo.excitation import Excitation
 from seatmoo.metrics import CONTROL_OBJECTIVES, FRONT_OBJECTIVES
 from seatmoo.parameters import SeatParameters
+from seatmoo.problem import SeatProblemBase
 
 __all__ = [
     "SemiActiveSeatProblem",
@@ -69,7 +70,7 @@ CONTROL_BOUNDS = {
 Q_R_FLOOR = 1e-6
 
 
-class SemiActiveSeatProblem(Problem):
+class SemiActiveSeatProblem(SeatProblemBase):
     """Minimise the objectives of the child seat with a controlled damper.
 
     Parameters
@@ -119,10 +120,14 @@ class SemiActiveSeatProblem(Problem):
     Raises
     ------
     TypeError
-        If ``control`` is not a controller of :mod:`seatmoo.control`.
+        If ``control`` is not a controller of :mod:`seatmoo.control`; as
+        :class:`seatmoo.problem.SeatProblemBase` (a keyword pymoo does not take, a space
+        that is not a DesignSpace).
     ValueError
         On an unknown objective, a bound for a variable the controller does not have, or
-        bounds that are not finite and increasing.
+        bounds that are not finite and increasing; on the options every seat problem
+        refuses with the same message (:class:`seatmoo.problem.SeatProblemBase`: the
+        weighting, the warm-up, ``n_jobs``, ``max_stroke``, ``failures``).
 
     Notes
     -----
@@ -155,7 +160,6 @@ class SemiActiveSeatProblem(Problem):
         aggregates=None,
         **kwargs,
     ):
-        from seatmoo.levelling import Levelling
         from seatmoo.metrics import check_objectives
         from seatmoo.presets import paper_excitation, paper_parameters
 
@@ -163,10 +167,9 @@ class SemiActiveSeatProblem(Problem):
             raise TypeError(
                 f"control must be a seatmoo.control controller, got {type(control).__name__}"
             )
-        from seatmoo.problem import FAILURE_MODES, MAX_PLAUSIBLE_STROKE
-
         self.control = control
         self.scenarios = scenarios
+        param_sets = None
         if scenarios is not None:
             from seatmoo.robust.scenarios import ScenarioSet
 
@@ -178,21 +181,27 @@ class SemiActiveSeatProblem(Problem):
                     "own records and constants"
                 )
             excitation, params = scenarios.records[0], scenarios.param_sets[0]
+            param_sets = list(scenarios.param_sets)
         self.excitation = paper_excitation() if excitation is None else excitation
         self.params = paper_parameters() if params is None else params
-        if failures not in FAILURE_MODES:
-            raise ValueError(f"failures must be one of {FAILURE_MODES}, got {failures!r}")
-        self.failures = failures
-        if max_stroke is not None:
-            max_stroke = float(max_stroke)
-            if not (np.isfinite(max_stroke) and 0 < max_stroke <= MAX_PLAUSIBLE_STROKE):
-                raise ValueError(
-                    f"max_stroke must be a length in metres in (0, {MAX_PLAUSIBLE_STROKE:g}] "
-                    f"m, got {max_stroke!r} (for 40 mm give 0.04)"
-                )
-        self.space = DesignSpace.paper() if space is None else space
         names = [str(o) for o in objectives]
         registry = [n for n in names if n not in POWER_OBJECTIVES]
+        # the options every seat problem shares, checked with the same messages
+        # (SeatProblemBase); the rigid mass only, the objectives with the powers
+        self._set_options(
+            excitation=self.excitation,
+            params=self.params if param_sets is None else param_sets,
+            space=space,
+            weighting=weighting,
+            warmup=warmup,
+            n_jobs=n_jobs,
+            max_stroke=max_stroke,
+            failures=failures,
+            objectives=registry or ["seat"],
+            body="rigid",
+            levelling=levelling,
+            kwargs=kwargs,
+        )
         check_objectives(registry or ["seat"])
         self.objectives = tuple(names)
         self.registry_objectives = tuple(registry)
@@ -213,15 +222,10 @@ class SemiActiveSeatProblem(Problem):
         j = [self.space.index(n) for n in PASSIVE_VARIABLES]
         xl = [self.space.lower[i] for i in j] + [b[0] for b in self.control_bounds.values()]
         xu = [self.space.upper[i] for i in j] + [b[1] for b in self.control_bounds.values()]
-        self.n_jobs = n_jobs
-        self.weighting = weighting
-        self.levelling = Levelling.coerce(levelling)
-        self.warmup = float(warmup)
-        self.max_stroke = max_stroke
         self.aggregates = self._check_aggregates(aggregates)
-        self.last_table = None
         self.last_scenario_table = None
-        super().__init__(
+        Problem.__init__(
+            self,
             n_var=len(self.variables),
             n_obj=len(self.objectives),
             n_ieq_constr=(failures == "constraint") + (max_stroke is not None),
@@ -294,22 +298,11 @@ class SemiActiveSeatProblem(Problem):
         its fields the values of those not optimised), the optimised variables (in the
         order of the tables' columns) and their bounds.
         """
-        from seatmoo._helpers import package_version
-
-        config = {
-            "space": self.space.to_dict(),
-            "weighting": self.weighting,
-            "max_stroke": self.max_stroke,
-            "levelling": self.levelling.to_config(),
-            "warmup": self.warmup,
-            "failures": self.failures,
-            "objectives": list(self.objectives),
-            "control": {
-                "controller": self.control.to_dict(),
-                "variables": list(self.variables),
-                "bounds": {k: list(v) for k, v in self.control_bounds.items()},
-            },
-            "seatmoo_version": package_version(),
+        config = self._options_config()  # with the objectives and the powers among them
+        config["control"] = {
+            "controller": self.control.to_dict(),
+            "variables": list(self.variables),
+            "bounds": {k: list(v) for k, v in self.control_bounds.items()},
         }
         if self.scenarios is None:
             config["params"] = self.params.to_dict()

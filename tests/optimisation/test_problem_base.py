@@ -1,8 +1,14 @@
-"""The two seat problems share one base: options refused at construction, naming them."""
+"""The seat problems share one base: options refused at construction, naming them.
+
+The nominal, the robust and the semi-active problem: the same option refused with the
+same exception and text by each.
+"""
 
 import numpy as np
 import pytest
 
+from seatmoo.control import Skyhook
+from seatmoo.control.problem import SemiActiveSeatProblem
 from seatmoo.design import DesignSpace
 from seatmoo.excitation import band_limited_noise
 from seatmoo.parameters import SeatParameters
@@ -29,14 +35,21 @@ def robust(scenarios):
     return build
 
 
-@pytest.fixture(params=["nominal", "robust"])
+def semi_active(**options):
+    return SemiActiveSeatProblem(Skyhook(), RECORD, **options)
+
+
+@pytest.fixture(params=["nominal", "robust", "semi-active"])
 def build(request, scenarios):
-    return nominal if request.param == "nominal" else robust(scenarios)
+    return {"nominal": nominal, "robust": robust(scenarios), "semi-active": semi_active}[
+        request.param
+    ]
 
 
-def test_both_problems_derive_from_the_base(scenarios):
+def test_the_problems_derive_from_the_base(scenarios):
     assert isinstance(nominal(), SeatProblemBase)
     assert isinstance(RobustSeatProblem(scenarios), SeatProblemBase)
+    assert isinstance(semi_active(), SeatProblemBase)
 
 
 def test_a_stroke_in_millimetres_is_refused_with_the_metre_value(build):
@@ -129,11 +142,13 @@ def test_penalties_and_constraints_are_the_bases(scenarios):
         {"space": "paper"},
     ],
 )
-def test_both_problems_refuse_an_option_with_the_same_message(scenarios, options):
-    # one check in the base: the same exception type and text, whichever problem
+def test_the_problems_refuse_an_option_with_the_same_message(scenarios, options):
+    # one check in the base: the same exception type and text, whichever problem (the
+    # semi-active problem has the rigid mass only: no body option to compare)
     errors = []
-    for build in (nominal, robust(scenarios)):
+    builds = [nominal, robust(scenarios)] + ([semi_active] if "body" not in options else [])
+    for build in builds:
         with pytest.raises((ValueError, TypeError)) as info:
             build(**options)
         errors.append((type(info.value), str(info.value)))
-    assert errors[0] == errors[1]
+    assert all(e == errors[0] for e in errors[1:])
