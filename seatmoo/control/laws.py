@@ -131,6 +131,58 @@ def bouc_wen_rates(x, xd, y, z, u, scale):
     return yd, zd, c1 * yd + scale * MR_K1 * x
 
 
+# The Bouc-Wen variable is rate-independent: dz/dw = A - gamma sgn(dw) z|z| - beta z^2 along
+# the gap w = x - y, whatever the speed. With n = 2 and gamma = beta (the parameters above)
+# it has a closed form along a monotone path (bouc_wen_z), which the compiled integrator
+# uses instead of integrating z' (whose rate reaches 1e4 1/s in the sliding damper).
+assert MR_N == 2.0 and MR_GAMMA == MR_BETA, "bouc_wen_z is the closed form for n = 2, gamma = beta"
+#: ``(gamma + beta) z_max`` [1/m]: the loading branch's ``z = z_max tanh(K w + atanh(z0/z_max))``.
+MR_TANH_RATE = (MR_GAMMA + MR_BETA) * MR_Z_MAX
+_ATANH_EDGE = 1.0 - 2.0**-52
+
+
+@njit(cache=True, nogil=True)
+def bouc_wen_z(z0, dw):
+    """The Bouc-Wen variable ``z`` [m] after the gap ``w = x - y`` moves by ``dw`` [m] from ``z0``.
+
+    The exact solution of ``dz/dw = A - gamma sgn(dw) z|z| - beta z^2`` (Spencer et al.
+    1997, Eq. 9 divided by ``w' = x' - y'``) along a monotone path, for ``n = 2`` and
+    ``gamma = beta``: unloading (``z0 dw < 0``) ``z`` moves linearly, ``dz/dw = A``, until it
+    crosses zero; loading it follows ``z_max tanh((gamma + beta) z_max dw + atanh(z0/z_max))``
+    towards ``sgn(dw) z_max``.
+    """
+    return bouc_wen_z_from(z0, bouc_wen_phase(z0), dw)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def bouc_wen_phase(z0):
+    """``atanh(z0/z_max)``: where ``z0`` lies on the loading branch (:func:`bouc_wen_z`)."""
+    return math.atanh(min(max(z0 / MR_Z_MAX, -_ATANH_EDGE), _ATANH_EDGE))
+
+
+@njit(cache=True, nogil=True, inline="always")
+def bouc_wen_z_from(z0, phase, dw):
+    """:func:`bouc_wen_z` given ``phase = bouc_wen_phase(z0)`` (the compiled integrator takes
+    it once a substep)."""
+    if dw == 0.0:
+        return z0
+    if z0 * dw < 0.0:  # unloading: dz/dw = A (gamma = beta) until z = 0
+        dz = MR_A * dw
+        if abs(dz) <= abs(z0):
+            return z0 + dz
+        return MR_Z_MAX * math.tanh(MR_TANH_RATE * (dw + z0 / MR_A))  # on, past z = 0
+    return MR_Z_MAX * math.tanh(MR_TANH_RATE * dw + phase)
+
+
+@njit(cache=True, nogil=True)
+def bouc_wen_slope(z, loading):
+    """``dz/dw`` [-] at ``z``: ``A - (gamma + beta) z^2`` loading, ``A`` unloading.
+
+    For ``n = 2`` and ``gamma = beta`` (:func:`bouc_wen_z`).
+    """
+    return MR_A - (MR_GAMMA + MR_BETA) * z * z if loading else MR_A
+
+
 # ------------------------------------------------------------------- semi-active laws
 @njit(cache=True, nogil=True, inline="always")
 def _clip_coefficient(F_want, v, c_min, c_max):
@@ -219,16 +271,23 @@ def controlled_derivatives(kind, cp, r, v, vb, s1, s2, s3, a_base, c, inv_m, f0)
         + friction_eval(v, c[C_STRIBECK], c[C_INV_V_ST], c[C_F_C], c[C_INV_V_COUL])
         + f0
     )
-    return controlled_rates(kind, cp, r, v, vb, s1, s2, s3, a_base, F_rest, inv_m)
+    return controlled_rates(
+        kind, cp, r, v, vb, s1, s2, s3, a_base, F_rest, inv_m, (math.nan, math.nan)
+    )
 
 
 @njit(cache=True, nogil=True, inline="always")
-def controlled_rates(kind, cp, r, v, vb, s1, s2, s3, a_base, F_rest, inv_m):
+def controlled_rates(kind, cp, r, v, vb, s1, s2, s3, a_base, F_rest, inv_m, gap0):
     """:func:`controlled_derivatives` given ``F_rest``, the force of the passive parts.
 
     ``F_rest`` is the spring, bumper and friction force plus the constant force [N] at
     ``(r, v)``: the compiled integrator evaluates the friction's exponentials of four
-    designs at once and passes the sum in.
+    designs at once and passes the sum in. For the MR damper ``gap0 = (w0, phase0)``: NaN
+    ``w0`` integrates the Bouc-Wen ``z`` (``s2``) by its rate (the paper's equations, as
+    the reference solver does); a number ``w0`` [m] is the gap ``x - y`` at the start of
+    the compiled integrator's substep and ``phase0`` its :func:`bouc_wen_phase`, in which
+    ``s2`` holds ``z`` at that start (its rate 0) and ``z`` is :func:`bouc_wen_z` of the
+    gap's move since (the integrator sets ``s2`` after the substep).
     """
     vs = v + vb
     dvb = a_base - cp[P_OMEGA_HP] * vb
@@ -237,7 +296,11 @@ def controlled_rates(kind, cp, r, v, vb, s1, s2, s3, a_base, F_rest, inv_m):
     ds3 = 0.0
     tau = cp[P_TAU]
     if kind == MR:
-        yd, zd, Fd = bouc_wen_rates(r, v, s3, s2, s1, cp[P_GAIN])
+        w0, phase0 = gap0
+        z = s2 if math.isnan(w0) else bouc_wen_z_from(s2, phase0, (r - s3) - w0)
+        yd, zd, Fd = bouc_wen_rates(r, v, s3, z, s1, cp[P_GAIN])
+        if not math.isnan(w0):
+            zd = 0.0  # z follows the gap in closed form: held through the substep's stages
         a_pan = -(F_rest + Fd) * inv_m
         mode = cp[P_MODE]
         if mode == MR_CONSTANT:
@@ -310,21 +373,26 @@ def control_eigenvalue(kind, cp, inv_m):
     ``lam_coupled`` adds to the force laws' bound of the seat's own motion
     (:func:`seatmoo.simulation._kernel.stiffness.eigenvalue_bound`): the largest damping
     over the mass, ``c_max/m``; for the LQR the feedback gains' ``|K_v|/m +
-    sqrt(|K_r|/m)``; for the MR damper everything it adds (its voltage filter ``eta``,
-    the ``y``-``z`` coupling ``A alpha_max/(c0 + c1)`` and its damping over the mass; the
-    part of the Bouc-Wen rate that grows with the velocity is bounded step by step:
-    :func:`mr_velocity_rate`). ``lam_lag = 1/tau`` is the actuator lag's own real
-    eigenvalue, a block of its own: the command drives it, and it reaches the motion only
-    through the damping it sets, already counted in ``lam_coupled``. The integrator keeps
-    ``dt max(lam_seat + lam_coupled, lam_lag) <= Z_TARGET``.
+    sqrt(|K_r|/m)``; for the MR damper what does not depend on the Bouc-Wen slope (its
+    voltage filter ``eta``, the internal dashpot's relaxation, its damping and springs over
+    the mass; the slope's part is bounded step by step: :func:`mr_slope_rate`).
+    ``lam_lag = 1/tau`` is the actuator lag's own real eigenvalue, a block of its own: the
+    command drives it, and it reaches the motion only through the damping it sets, already
+    counted in ``lam_coupled``. The integrator keeps ``dt max(lam_seat + lam_coupled,
+    lam_lag) <= Z_TARGET``.
     """
     lam = 0.0
     if kind == MR:
-        u = cp[P_ALPHA] if cp[P_MODE] != MR_CONSTANT else cp[P_EXTRA]
-        lam = MR_ETA + MR_A * (MR_ALPHA_A + MR_ALPHA_B * u) / (MR_C0A + MR_C1A)
+        # the parts that do not depend on the Bouc-Wen slope dz/dw: the voltage filter,
+        # the internal dashpot's relaxation k0/(c0 + c1), the damping c0 c1/(c0 + c1) and
+        # the springs k0, k1 over the mass; the slope's part is added step by step
+        # (mr_slope_rate)
+        scale = cp[P_GAIN]
+        u = _mr_voltage_max(cp)
         c0 = MR_C0A + MR_C0B * u
         c1 = MR_C1A + MR_C1B * u
-        lam += cp[P_GAIN] * (c0 * c1 / (c0 + c1) + MR_K0) * inv_m
+        lam = MR_ETA + MR_K0 / (MR_C0A + MR_C1A)
+        lam += scale * c0 * c1 / (c0 + c1) * inv_m + math.sqrt(scale * (MR_K0 + MR_K1) * inv_m)
         return lam, 0.0
     lag = cp[P_RATE]  # 1/tau, 0 without a lag
     if kind == VALVE:  # the orifices' slopes are the force laws' (the kernel scans them)
@@ -340,20 +408,26 @@ def control_eigenvalue(kind, cp, inv_m):
 
 
 @njit(cache=True, nogil=True)
-def mr_velocity_rate(kind, cp, v_env, gap):
-    """The Bouc-Wen rate ``|d z'/dz|`` bound at relative velocities up to ``v_env`` [1/s].
+def mr_slope_rate(cp, slope, inv_m):
+    """The MR damper's eigenvalue bound [1/s] from the Bouc-Wen slope ``dz/dw`` (``slope``).
 
-    ``|d z'/d z| <= n (gamma + beta) z_max^(n-1) |x' - y'|``, and from the law of ``y'``,
-    ``|x' - y'| <= (1 + c0/(c0 + c1)) |x'| + (alpha z_max + k0 |x - y|)/(c0 + c1)`` with
-    ``gap`` a bound on ``|x - y|`` [m]; 0 for the other controllers.
+    With ``z`` a function of the gap ``w = x - y`` (:func:`bouc_wen_z`), ``y' = (alpha z +
+    c0 x' + k0 w)/(c0 + c1)`` relaxes at ``(alpha slope + k0)/(c0 + c1)`` and the force
+    ``c1 y' + k1 x`` stiffens the seat by ``c1 (alpha slope + k0)/(c0 + c1)``; the slope's
+    part of both, at the largest voltage and the smallest ``c0 + c1``: ``q + sqrt(scale c1
+    q/m)`` with ``q = alpha slope/(c0 + c1)``. ``slope`` is
+    ``A`` where the damper may reverse or unload (the hysteresis loop's steep part) and
+    :func:`bouc_wen_slope` while it slides (nearly 0 once ``z`` is saturated).
     """
-    if kind != MR:
-        return 0.0
-    u = max(cp[P_ALPHA], cp[P_EXTRA])
-    c0 = MR_C0A + MR_C0B * u
-    c01 = c0 + MR_C1A + MR_C1B * u
-    d = (1.0 + c0 / c01) * v_env + ((MR_ALPHA_A + MR_ALPHA_B * u) * MR_Z_MAX + MR_K0 * gap) / c01
-    return MR_N * (MR_GAMMA + MR_BETA) * MR_Z_MAX ** (MR_N - 1.0) * d
+    u = _mr_voltage_max(cp)
+    q = (MR_ALPHA_A + MR_ALPHA_B * u) * slope / (MR_C0A + MR_C1A)
+    return q + math.sqrt(cp[P_GAIN] * (MR_C1A + MR_C1B * u) * q * inv_m)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _mr_voltage_max(cp):
+    """The largest voltage the MR damper's command gives [V]."""
+    return cp[P_EXTRA] if cp[P_MODE] == MR_CONSTANT else cp[P_ALPHA]
 
 
 @njit(cache=True, nogil=True, inline="always")

@@ -127,6 +127,32 @@ def _spencer_force_cm(amplitude_cm, f, voltage, t):
     return c1 * yd + p["k1"] * x  # the accumulator from x = 0, as the library's
 
 
+# z0 as a fraction of z_max, and the gap's move [m]: loading from rest, part-way and
+# nearly saturated; unloading within the linear part and on past z = 0, both directions
+@pytest.mark.parametrize(
+    "z0_frac, dw",
+    [(0.0, 2e-5), (0.5, 1e-5), (0.99, 1e-4), (-0.9, 1e-5), (-0.9, 6e-5), (0.95, -4e-5),
+     (0.3, -1e-6), (-0.99, -1e-5)],
+)  # fmt: skip
+def test_bouc_wen_closed_form_against_the_ode(z0_frac, dw):
+    # the compiled integrator takes z along the gap w = x - y in closed form; here the
+    # paper's law dz/dw = A - gamma sgn(dw) z|z|^(n-1) - beta |z|^n (Eq. 9 over w'), in its
+    # own parameters, by an independent solver at rtol 1e-12
+    from seatmoo.control import laws
+
+    A, g, b, n = laws.MR_A, laws.MR_GAMMA, laws.MR_BETA, laws.MR_N
+    s = math.copysign(1.0, dw)
+    z0 = z0_frac * laws.MR_Z_MAX
+    sol = solve_ivp(
+        lambda w, z: A - g * s * z * np.abs(z) ** (n - 1) - b * np.abs(z) ** n,
+        (0.0, dw), [z0], method="DOP853", rtol=1e-12, atol=1e-15,
+    )  # fmt: skip
+    expected = sol.y[0, -1]
+    # 1e-9 of z_max: the solver's rtol 1e-12 over a path whose slope reaches A = 301
+    assert abs(laws.bouc_wen_z(z0, dw) - expected) <= 1e-9 * laws.MR_Z_MAX
+    assert laws.bouc_wen_z(z0, 0.0) == z0
+
+
 @pytest.mark.slow  # the Radau reference at rtol 1e-11: a few seconds per voltage
 @pytest.mark.parametrize("voltage", [0.0, 0.75, 1.5, 2.25])
 def test_mr_force_loop_against_the_papers_equations(voltage):

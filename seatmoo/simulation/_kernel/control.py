@@ -41,14 +41,18 @@ from numba import njit
 from seatmoo.control.laws import (
     MR,
     N_STATE,
+    P_GAIN,
     P_HARD,
     P_SOFT,
     VALVE,
+    bouc_wen_phase,
     bouc_wen_rates,
+    bouc_wen_slope,
+    bouc_wen_z_from,
     control_eigenvalue,
     controlled_rates,
     initial_actuator,
-    mr_velocity_rate,
+    mr_slope_rate,
     switch_signal,
     switches,
 )
@@ -118,18 +122,20 @@ def _passive_force(r, v, c, f0, e_st, e_coul):
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _lane_rates(kind, cp, y, a_t, F_rest, inv_m):
-    """Rates of the eight states at ``y`` and the pan's acceleration."""
+def _lane_rates(kind, cp, y, a_t, F_rest, inv_m, gap0):
+    """Rates of the eight states at ``y`` and the pan's acceleration (``gap0``: the MR
+    damper's gap at the substep's start, :func:`seatmoo.control.laws.controlled_rates`)."""
     dv, dvb, ds1, ds2, ds3, Fd, a_pan = controlled_rates(
-        kind, cp, y[0], y[1], y[2], y[3], y[4], y[5], a_t, F_rest, inv_m
+        kind, cp, y[0], y[1], y[2], y[3], y[4], y[5], a_t, F_rest, inv_m, gap0
     )
     p = Fd * y[1]
     return (y[1], dv, dvb, ds1, ds2, ds3, p, -p if p < 0.0 else 0.0), a_pan
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _rates4(kind, cps, Y, a_t, c, inv_m, f0):
-    """Rates and pan accelerations of four lanes at their states ``Y``.
+def _rates4(kind, cps, Y, a_t, c, inv_m, f0, W0):
+    """Rates and pan accelerations of four lanes at their states ``Y`` (``W0``: the MR
+    damper's gaps at the substep's start).
 
     The passive parts' forces as :func:`seatmoo.forces.total_from_exponentials` with the
     eight exponentials as two 4-lane vectors (:func:`seatmoo.simulation._kernel.exp.exp4`,
@@ -143,15 +149,36 @@ def _rates4(kind, cps, Y, a_t, c, inv_m, f0):
     z3, w3 = friction_exponents(y3[1], c[3][C_INV_V_ST], c[3][C_INV_V_COUL])
     e0, g0, e1, g1 = exp4(z0, w0, z1, w1)
     e2, g2, e3, g3 = exp4(z2, w2, z3, w3)
-    k0, A0 = _lane_rates(kind, cps[0], y0, a_t[0],
-                         _passive_force(y0[0], y0[1], c[0], f0[0], e0, g0), inv_m[0])  # fmt: skip
-    k1, A1 = _lane_rates(kind, cps[1], y1, a_t[1],
-                         _passive_force(y1[0], y1[1], c[1], f0[1], e1, g1), inv_m[1])  # fmt: skip
-    k2, A2 = _lane_rates(kind, cps[2], y2, a_t[2],
-                         _passive_force(y2[0], y2[1], c[2], f0[2], e2, g2), inv_m[2])  # fmt: skip
-    k3, A3 = _lane_rates(kind, cps[3], y3, a_t[3],
-                         _passive_force(y3[0], y3[1], c[3], f0[3], e3, g3), inv_m[3])  # fmt: skip
+    F0 = _passive_force(y0[0], y0[1], c[0], f0[0], e0, g0)
+    k0, A0 = _lane_rates(kind, cps[0], y0, a_t[0], F0, inv_m[0], W0[0])
+    F1 = _passive_force(y1[0], y1[1], c[1], f0[1], e1, g1)
+    k1, A1 = _lane_rates(kind, cps[1], y1, a_t[1], F1, inv_m[1], W0[1])
+    F2 = _passive_force(y2[0], y2[1], c[2], f0[2], e2, g2)
+    k2, A2 = _lane_rates(kind, cps[2], y2, a_t[2], F2, inv_m[2], W0[2])
+    F3 = _passive_force(y3[0], y3[1], c[3], f0[3], e3, g3)
+    k3, A3 = _lane_rates(kind, cps[3], y3, a_t[3], F3, inv_m[3], W0[3])
     return (k0, k1, k2, k3), (A0, A1, A2, A3)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _gap(kind, x):
+    """The MR damper's gap ``w = x - y`` and the phase of its ``z`` at a substep's start
+    (:func:`seatmoo.control.laws.bouc_wen_phase`); unused by the other laws."""
+    return (x[0] - x[5], bouc_wen_phase(x[4]) if kind == MR else 0.0)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _gaps(kind, X):
+    return (_gap(kind, X[0]), _gap(kind, X[1]), _gap(kind, X[2]), _gap(kind, X[3]))
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _with_z(x, z0, gap0):
+    """State ``x`` with the Bouc-Wen ``z`` moved from ``z0`` along the gap's move since the
+    substep's start (:func:`seatmoo.control.laws.bouc_wen_z`; the bits the rates at ``x``
+    took)."""
+    z = bouc_wen_z_from(z0, gap0[1], (x[0] - x[5]) - gap0[0])
+    return (x[0], x[1], x[2], x[3], z, x[5], x[6], x[7])
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -163,11 +190,12 @@ def _finite(x):
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _lane_count(acc_rel, Hk, x, a_pan, a_base, g1, g2, v_coul, n_base, kind, cp, lam):
+def _lane_count(acc_rel, Hk, x, a_pan, a_base, g1, g2, v_coul, n_base, kind, cp, lam, inv_m):
     """Substeps of one lane's step: the passive kernel's refinements near the friction
     zone and the bumper thresholds, :data:`N_SWITCH` where an on-off law may switch
-    inside the step, and for the MR damper the Bouc-Wen rate over the
-    velocity the step may reach, added to the lane's eigenvalue bound ``lam``."""
+    inside the step, and for the MR damper the part of its eigenvalue bound that grows
+    with the Bouc-Wen slope over the step (:func:`seatmoo.control.laws.mr_slope_rate`),
+    added to the lane's bound ``lam``."""
     nk = interval_substeps(acc_rel, Hk, x[0], x[1], g1, g2, v_coul, n_base, n_base)
     if switches(kind, cp) and nk < N_SWITCH:
         # a switch may fall inside the step: the law's signal may change sign (predicted
@@ -177,9 +205,14 @@ def _lane_count(acc_rel, Hk, x, a_pan, a_base, g1, g2, v_coul, n_base, kind, cp,
         if abs(s) < 1.5 * abs(ds) * Hk:
             nk = N_SWITCH
     if kind == MR:
-        v_env = 1.5 * (abs(x[1]) + acc_rel * Hk)
-        lam_v = mr_velocity_rate(kind, cp, v_env, 1.5 * abs(x[0] - x[5]) + v_env * Hk)
-        nk = max(nk, substeps_for(Hk, lam + lam_v))
+        # the Bouc-Wen slope dz/dw over the step: A (the loop's steep part) unless the
+        # damper slides on the loading branch and its gap rate d = x' - y' keeps its sign
+        # through the step (a margin of twice the velocity change the step may bring)
+        z = x[4]
+        d = x[1] - bouc_wen_rates(x[0], x[1], x[5], z, x[3], cp[P_GAIN])[0]
+        sliding = z * d > 0.0 and abs(d) > 2.0 * acc_rel * Hk
+        slope = bouc_wen_slope(z, True) if sliding else bouc_wen_slope(z, False)
+        nk = max(nk, substeps_for(Hk, lam + mr_slope_rate(cp, slope, inv_m)))
     return nk
 
 
@@ -238,7 +271,8 @@ def _run_group(Cs, h, L, c, m, r0, f0, kind, cps, sos, i_start, n, lam, lam_ctrl
     x3 = (r0[3], 0.0, 0.0, initial_actuator(kind, cp3), 0.0, r0[3], 0.0, 0.0)
     X = (x0, x1, x2, x3)
     cps = (cp0, cp1, cp2, cp3)
-    K1, A = _rates4(kind, cps, X, (C0[0, 0], C1[0, 0], C2[0, 0], C3[0, 0]), c, inv_m, f0)
+    K1, A = _rates4(kind, cps, X, (C0[0, 0], C1[0, 0], C2[0, 0], C3[0, 0]), c, inv_m, f0,
+                    _gaps(kind, X))  # fmt: skip
     started = False
     for k in range(n_steps + 1):
         if not (on[0] or on[1] or on[2] or on[3]):
@@ -272,7 +306,7 @@ def _run_group(Cs, h, L, c, m, r0, f0, kind, cps, sos, i_start, n, lam, lam_ctrl
             if on[q]:
                 ks[q] = _lane_count(
                     abs(a0[q] - A[q]), Hk, X[q], A[q], a0[q], g1[q], g2[q], v_coul[q], n[q],
-                    kind, cps[q], lam[q],
+                    kind, cps[q], lam[q], inv_m[q],
                 )  # fmt: skip
             else:
                 ks[q] = 0
@@ -291,6 +325,7 @@ def _run_group(Cs, h, L, c, m, r0, f0, kind, cps, sos, i_start, n, lam, lam_ctrl
             # substep's k1) in one loop, so that the law is compiled into it once; the
             # RK4 sum k1 + 2 k2 + 2 k3 + k4 accumulated in its order (the same bits)
             Kp, S, Y, AN = K1, K1, X, A
+            W0 = _gaps(kind, X)
             for s in range(4):
                 if s < 3:
                     frac = hdt if s < 2 else dt
@@ -307,12 +342,15 @@ def _run_group(Cs, h, L, c, m, r0, f0, kind, cps, sos, i_start, n, lam, lam_ctrl
                         _axpy(X[2], dt[2] / 6.0, S[2]),
                         _axpy(X[3], dt[3] / 6.0, S[3]),
                     )
-                Kp, AN = _rates4(kind, cps, Y, am if s < 2 else a1, c, inv_m, f0)
+                Kp, AN = _rates4(kind, cps, Y, am if s < 2 else a1, c, inv_m, f0, W0)
                 if s < 3:
                     w = 2.0 if s < 2 else 1.0
                     S = (_axpy(S[0], w, Kp[0]), _axpy(S[1], w, Kp[1]), _axpy(S[2], w, Kp[2]),
                          _axpy(S[3], w, Kp[3]))  # fmt: skip
             XN, KN = Y, Kp
+            if kind == MR:  # z after the substep: the closed form along the gap's move
+                XN = (_with_z(XN[0], X[0][4], W0[0]), _with_z(XN[1], X[1][4], W0[1]),
+                      _with_z(XN[2], X[2][4], W0[2]), _with_z(XN[3], X[3][4], W0[3]))  # fmt: skip
             do = (j < n0, j < n1, j < n2, j < n3)
             if counted:
                 for q in range(GROUP):
