@@ -373,27 +373,29 @@ def control_eigenvalue(kind, cp, inv_m):
     ``lam_coupled`` adds to the force laws' bound of the seat's own motion
     (:func:`seatmoo.simulation._kernel.stiffness.eigenvalue_bound`): the largest damping
     over the mass, ``c_max/m``; for the LQR the feedback gains' ``|K_v|/m +
-    sqrt(|K_r|/m)``; for the MR damper what does not depend on the Bouc-Wen slope (its
-    voltage filter ``eta``, the internal dashpot's relaxation, its damping and springs over
-    the mass; the slope's part is bounded step by step: :func:`mr_slope_rate`).
-    ``lam_lag = 1/tau`` is the actuator lag's own real eigenvalue, a block of its own: the
-    command drives it, and it reaches the motion only through the damping it sets, already
-    counted in ``lam_coupled``. The integrator keeps ``dt max(lam_seat + lam_coupled,
+    sqrt(|K_r|/m)``; for the MR damper what does not depend on the Bouc-Wen slope (the
+    internal dashpot's relaxation, its damping and springs over the mass; the slope's part
+    is bounded step by step: :func:`mr_slope_rate`). ``lam_lag = 1/tau`` is the actuator
+    lag's own real eigenvalue (the MR damper's: its voltage filter's ``eta``), a block of
+    its own: the command drives it, and it reaches the motion only through the damping it
+    sets, already counted in ``lam_coupled``. The integrator keeps ``dt max(lam_seat + lam_coupled,
     lam_lag) <= Z_TARGET``.
     """
     lam = 0.0
     if kind == MR:
-        # the parts that do not depend on the Bouc-Wen slope dz/dw: the voltage filter,
-        # the internal dashpot's relaxation k0/(c0 + c1), the damping c0 c1/(c0 + c1) and
-        # the springs k0, k1 over the mass; the slope's part is added step by step
-        # (mr_slope_rate)
+        # the parts that do not depend on the Bouc-Wen slope dz/dw: the internal
+        # dashpot's relaxation k0/(c0 + c1), the damping c0 c1/(c0 + c1) and the springs
+        # k0, k1 over the mass; the slope's part is added step by step (mr_slope_rate)
         scale = cp[P_GAIN]
         u = _mr_voltage_max(cp)
         c0 = MR_C0A + MR_C0B * u
         c1 = MR_C1A + MR_C1B * u
-        lam = MR_ETA + MR_K0 / (MR_C0A + MR_C1A)
+        lam = MR_K0 / (MR_C0A + MR_C1A)
         lam += scale * c0 * c1 / (c0 + c1) * inv_m + math.sqrt(scale * (MR_K0 + MR_K1) * inv_m)
-        return lam, 0.0
+        # the voltage filter is a block of its own, as an actuator lag: the command sets
+        # its input by a switch (a derivative of zero almost everywhere), nothing else
+        # of the motion reaches it
+        return lam, MR_ETA
     lag = cp[P_RATE]  # 1/tau, 0 without a lag
     if kind == VALVE:  # the orifices' slopes are the force laws' (the kernel scans them)
         return 0.0, lag
