@@ -297,10 +297,12 @@ def controlled_rates(kind, cp, r, v, vb, s1, s2, s3, a_base, F_rest, inv_m, gap0
     tau = cp[P_TAU]
     if kind == MR:
         w0, phase0 = gap0
-        z = s2 if math.isnan(w0) else bouc_wen_z_from(s2, phase0, (r - s3) - w0)
-        yd, zd, Fd = bouc_wen_rates(r, v, s3, z, s1, cp[P_GAIN])
-        if not math.isnan(w0):
-            zd = 0.0  # z follows the gap in closed form: held through the substep's stages
+        if math.isnan(w0):
+            yd, zd, Fd = bouc_wen_rates(r, v, s3, s2, s1, cp[P_GAIN])
+        else:  # z follows the gap in closed form: s2 held through the substep's stages
+            z = bouc_wen_z_from(s2, phase0, (r - s3) - w0)
+            yd, _, Fd = bouc_wen_rates(r, v, s3, z, s1, cp[P_GAIN])
+            zd = 0.0
         a_pan = -(F_rest + Fd) * inv_m
         mode = cp[P_MODE]
         if mode == MR_CONSTANT:
@@ -417,9 +419,9 @@ def mr_slope_rate(cp, slope, inv_m):
     c0 x' + k0 w)/(c0 + c1)`` relaxes at ``(alpha slope + k0)/(c0 + c1)`` and the force
     ``c1 y' + k1 x`` stiffens the seat by ``c1 (alpha slope + k0)/(c0 + c1)``; the slope's
     part of both, at the largest voltage and the smallest ``c0 + c1``: ``q + sqrt(scale c1
-    q/m)`` with ``q = alpha slope/(c0 + c1)``. ``slope`` is
-    ``A`` where the damper may reverse or unload (the hysteresis loop's steep part) and
-    :func:`bouc_wen_slope` while it slides (nearly 0 once ``z`` is saturated).
+    q/m)`` with ``q = alpha slope/(c0 + c1)``. ``slope`` is ``A`` where the damper may
+    reverse or unload (the hysteresis loop's steep part) and :func:`bouc_wen_slope` while
+    it slides (nearly 0 once ``z`` is saturated).
     """
     u = _mr_voltage_max(cp)
     q = (MR_ALPHA_A + MR_ALPHA_B * u) * slope / (MR_C0A + MR_C1A)

@@ -41,7 +41,6 @@ from numba import njit
 from seatmoo.control.laws import (
     MR,
     N_STATE,
-    P_GAIN,
     P_HARD,
     P_SOFT,
     VALVE,
@@ -163,8 +162,10 @@ def _rates4(kind, cps, Y, a_t, c, inv_m, f0, W0):
 @njit(cache=True, nogil=True, inline="always")
 def _gap(kind, x):
     """The MR damper's gap ``w = x - y`` and the phase of its ``z`` at a substep's start
-    (:func:`seatmoo.control.laws.bouc_wen_phase`); unused by the other laws."""
-    return (x[0] - x[5], bouc_wen_phase(x[4]) if kind == MR else 0.0)
+    (:func:`seatmoo.control.laws.bouc_wen_phase`); zeros for the other laws (unused)."""
+    if kind != MR:
+        return (0.0, 0.0)
+    return (x[0] - x[5], bouc_wen_phase(x[4]))
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -190,12 +191,13 @@ def _finite(x):
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _lane_count(acc_rel, Hk, x, a_pan, a_base, g1, g2, v_coul, n_base, kind, cp, lam, inv_m):
+def _lane_count(acc_rel, Hk, x, yd, a_pan, a_base, g1, g2, v_coul, n_base, kind, cp, lam, inv_m):
     """Substeps of one lane's step: the passive kernel's refinements near the friction
     zone and the bumper thresholds, :data:`N_SWITCH` where an on-off law may switch
     inside the step, and for the MR damper the part of its eigenvalue bound that grows
     with the Bouc-Wen slope over the step (:func:`seatmoo.control.laws.mr_slope_rate`),
-    added to the lane's bound ``lam``."""
+    added to the lane's bound ``lam``; ``yd`` is the rate of ``y`` at ``x`` (from the lane's
+    first stage, which holds it)."""
     nk = interval_substeps(acc_rel, Hk, x[0], x[1], g1, g2, v_coul, n_base, n_base)
     if switches(kind, cp) and nk < N_SWITCH:
         # a switch may fall inside the step: the law's signal may change sign (predicted
@@ -208,11 +210,9 @@ def _lane_count(acc_rel, Hk, x, a_pan, a_base, g1, g2, v_coul, n_base, kind, cp,
         # the Bouc-Wen slope dz/dw over the step: A (the loop's steep part) unless the
         # damper slides on the loading branch and its gap rate d = x' - y' keeps its sign
         # through the step (a margin of twice the velocity change the step may bring)
-        z = x[4]
-        d = x[1] - bouc_wen_rates(x[0], x[1], x[5], z, x[3], cp[P_GAIN])[0]
+        z, d = x[4], x[1] - yd
         sliding = z * d > 0.0 and abs(d) > 2.0 * acc_rel * Hk
-        slope = bouc_wen_slope(z, True) if sliding else bouc_wen_slope(z, False)
-        nk = max(nk, substeps_for(Hk, lam + mr_slope_rate(cp, slope, inv_m)))
+        nk = max(nk, substeps_for(Hk, lam + mr_slope_rate(cp, bouc_wen_slope(z, sliding), inv_m)))
     return nk
 
 
@@ -305,8 +305,8 @@ def _run_group(Cs, h, L, c, m, r0, f0, kind, cps, sos, i_start, n, lam, lam_ctrl
         for q in range(GROUP):
             if on[q]:
                 ks[q] = _lane_count(
-                    abs(a0[q] - A[q]), Hk, X[q], A[q], a0[q], g1[q], g2[q], v_coul[q], n[q],
-                    kind, cps[q], lam[q], inv_m[q],
+                    abs(a0[q] - A[q]), Hk, X[q], K1[q][5], A[q], a0[q], g1[q], g2[q],
+                    v_coul[q], n[q], kind, cps[q], lam[q], inv_m[q],
                 )  # fmt: skip
             else:
                 ks[q] = 0
