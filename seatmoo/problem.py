@@ -264,16 +264,19 @@ class SeatProblemBase(Problem):
         self.levelling = Levelling.coerce(levelling)
         self.last_table = None
 
-    def _init_problem(self, kwargs, n_extra_constr=0):
-        """pymoo's part: four variables in :attr:`space`, the objectives, the constraints."""
+    def _init_problem(self, kwargs, n_extra_constr=0, xl=None, xu=None):
+        """pymoo's part: the variables' bounds ``xl``, ``xu`` (by default the four of
+        :attr:`space`), the objectives, the constraints."""
         n_constr = (self.failures == "constraint") + (self.max_stroke is not None)
+        xl = self.space.xl if xl is None else np.asarray(xl, dtype=np.float64)
+        xu = self.space.xu if xu is None else np.asarray(xu, dtype=np.float64)
         Problem.__init__(
             self,
-            n_var=4,
+            n_var=len(xl),
             n_obj=len(self.objectives),
             n_ieq_constr=n_constr + n_extra_constr,
-            xl=self.space.xl,
-            xu=self.space.xu,
+            xl=xl,
+            xu=xu,
             vtype=float,
             **kwargs,
         )

@@ -12,7 +12,6 @@ its objectives are names of :data:`seatmoo.metrics.OBJECTIVES` and the damper's
 from __future__ import annotations
 
 import numpy as np
-from pymoo.core.problem import Problem
 
 from seatmoo.control.controllers import Controller
 from seatmoo.design import DesignSpace
@@ -160,7 +159,6 @@ class SemiActiveSeatProblem(SeatProblemBase):
         aggregates=None,
         **kwargs,
     ):
-        from seatmoo.metrics import check_objectives
         from seatmoo.presets import paper_excitation, paper_parameters
 
         if not isinstance(control, Controller):
@@ -202,7 +200,6 @@ class SemiActiveSeatProblem(SeatProblemBase):
             levelling=levelling,
             kwargs=kwargs,
         )
-        check_objectives(registry or ["seat"])
         self.objectives = tuple(names)
         self.registry_objectives = tuple(registry)
         given = dict(bounds or {})
@@ -224,16 +221,7 @@ class SemiActiveSeatProblem(SeatProblemBase):
         xu = [self.space.upper[i] for i in j] + [b[1] for b in self.control_bounds.values()]
         self.aggregates = self._check_aggregates(aggregates)
         self.last_scenario_table = None
-        Problem.__init__(
-            self,
-            n_var=len(self.variables),
-            n_obj=len(self.objectives),
-            n_ieq_constr=(failures == "constraint") + (max_stroke is not None),
-            xl=np.array(xl),
-            xu=np.array(xu),
-            vtype=float,
-            **kwargs,
-        )
+        self._init_problem(kwargs, xl=xl, xu=xu)
 
     def designs(self, X):
         """The passive designs (N, 4) and the controllers of the rows of ``X``.
@@ -367,15 +355,11 @@ class SemiActiveSeatProblem(SeatProblemBase):
         self.last_table = table
         F = table[list(self.objectives)].to_numpy(dtype=np.float64)
         ok = (table["status"] == "ok").to_numpy() & np.isfinite(F).all(axis=1)
-        failed = np.array([self.failed_values[n] for n in self.objectives])
-        out["F"] = np.where(ok[:, None], F, failed)
-        G = [np.where(ok, 0.0, 1.0)] if self.failures == "constraint" else []
-        if self.max_stroke is not None:
-            col = "rs" if self.scenarios is None else "rs_worst"
-            rs = np.where(ok, table[col].to_numpy(dtype=np.float64), 1.0)
-            G.append(rs - self.max_stroke)
-        if G:
-            out["G"] = np.column_stack(G)
+        out["F"] = self.penalised(F, ok)
+        col = "rs" if self.scenarios is None else "rs_worst"
+        G = self.constraints(ok, table[col].to_numpy(dtype=np.float64))
+        if G is not None:
+            out["G"] = G
 
 
 def semi_active_grid(problem: SemiActiveSeatProblem, levels, *, chunk_size: int = 2000):
