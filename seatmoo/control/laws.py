@@ -32,8 +32,11 @@ up. Its phase lead at ``omega`` is ``atan(omega_hp/omega)``.
 from __future__ import annotations
 
 import math
+import warnings
 
 from numba import njit
+from numba.core.errors import NumbaIRAssumptionWarning
+from numba.extending import overload
 
 from seatmoo.forces import (
     C_F_C,
@@ -288,58 +291,170 @@ def controlled_rates(kind, cp, r, v, vb, s1, s2, s3, a_base, F_rest, inv_m, gap0
     the compiled integrator's substep and ``phase0`` its :func:`bouc_wen_phase`, in which
     ``s2`` holds ``z`` at that start (its rate 0) and ``z`` is :func:`bouc_wen_z` of the
     gap's move since (the integrator sets ``s2`` after the substep).
+
+    The law of each family of :data:`FAMILY` is a function of its own
+    (:func:`_mr_rates`, :func:`_valve_rates`, :func:`_lqr_rates`, :func:`_hook_rates`);
+    :func:`family_rates` picks one when the code is compiled.
     """
+    if kind == MR:
+        return _mr_rates(cp, r, v, vb, s1, s2, s3, a_base, F_rest, inv_m, gap0)
+    if kind == VALVE:
+        return _valve_rates(cp, r, v, vb, s1, a_base, F_rest, inv_m)
+    if kind == LQR:
+        return _lqr_rates(cp, r, v, vb, s1, a_base, F_rest, inv_m)
+    return _hook_rates(kind, cp, r, v, vb, s1, a_base, F_rest, inv_m)
+
+
+#: The laws' families: the controller kinds whose rates are one function
+#: (:func:`family_rates`). The skyhook, groundhook, hybrid and SH-ADD laws share
+#: :func:`_hook_rates` (a damping command, :func:`damping_command`); the MR damper, the
+#: orifice valve and the LQR force are each a family of one.
+HOOKS = 0
+FAMILY = {SKYHOOK: HOOKS, GROUNDHOOK: HOOKS, HYBRID: HOOKS, SH_ADD: HOOKS, MR: MR, LQR: LQR,
+          VALVE: VALVE}  # fmt: skip
+
+
+def family_rates(family, kind, cp, r, v, vb, s1, s2, s3, a_base, F_rest, inv_m, gap0):
+    """:func:`controlled_rates` of a family known when the code is compiled (compiled code only).
+
+    Parameters
+    ----------
+    family : int
+        A constant of the compiled function, a value of :data:`FAMILY`: the compiler
+        reads it and takes that family's law alone, so that an integrator compiled for
+        one family carries no code of the others' (not a constant: every law, chosen at
+        run time, as :func:`controlled_rates`).
+    kind, cp, r, v, vb, s1, s2, s3, a_base, F_rest, inv_m, gap0
+        As :func:`controlled_rates`.
+
+    Returns
+    -------
+    tuple
+        :func:`controlled_rates`'s, the same bits.
+    """
+    raise TypeError("family_rates is called from compiled code, with a constant family")
+
+
+# Inlined where it is called, as the laws it picks are (a call would cost 35 % more time
+# in the integrator). numba's check of its intermediate code warns, on Python 3.11,
+# that variables of a function inlined through an overload are "not in scope"
+# (numba/numba#7802, #9489): a check of numba's own bookkeeping, not of the numbers,
+# which tests/simulation/test_control.py holds against the reference solver. Only the
+# warnings of this overload's inlined code are silenced (its names begin with its own);
+# pyproject.toml gives pytest the same filter.
+warnings.filterwarnings(
+    "ignore",
+    message=r"variable '_family_rates__locals__",
+    category=NumbaIRAssumptionWarning,
+)
+
+
+@overload(family_rates, inline="always", prefer_literal=True, jit_options={"nogil": True})
+def _family_rates(family, kind, cp, r, v, vb, s1, s2, s3, a_base, F_rest, inv_m, gap0):
+    value = getattr(family, "literal_value", None)
+    if value == MR:
+
+        def rates(family, kind, cp, r, v, vb, s1, s2, s3, a_base, F_rest, inv_m, gap0):
+            return _mr_rates(cp, r, v, vb, s1, s2, s3, a_base, F_rest, inv_m, gap0)
+
+    elif value == VALVE:
+
+        def rates(family, kind, cp, r, v, vb, s1, s2, s3, a_base, F_rest, inv_m, gap0):
+            return _valve_rates(cp, r, v, vb, s1, a_base, F_rest, inv_m)
+
+    elif value == LQR:
+
+        def rates(family, kind, cp, r, v, vb, s1, s2, s3, a_base, F_rest, inv_m, gap0):
+            return _lqr_rates(cp, r, v, vb, s1, a_base, F_rest, inv_m)
+
+    elif value == HOOKS:
+
+        def rates(family, kind, cp, r, v, vb, s1, s2, s3, a_base, F_rest, inv_m, gap0):
+            return _hook_rates(kind, cp, r, v, vb, s1, a_base, F_rest, inv_m)
+
+    else:  # not a constant: every law, chosen at run time
+
+        def rates(family, kind, cp, r, v, vb, s1, s2, s3, a_base, F_rest, inv_m, gap0):
+            return controlled_rates(kind, cp, r, v, vb, s1, s2, s3, a_base, F_rest, inv_m, gap0)
+
+    return rates
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _mr_rates(cp, r, v, vb, s1, s2, s3, a_base, F_rest, inv_m, gap0):
+    """The MR damper's rates (:func:`controlled_rates`): Spencer et al.'s model driven by
+    the filtered voltage ``s1``, with ``z`` in ``s2`` and ``y`` in ``s3``."""
+    vs = v + vb
+    dvb = a_base - cp[P_OMEGA_HP] * vb
+    w0, phase0 = gap0
+    if math.isnan(w0):
+        yd, zd, Fd = bouc_wen_rates(r, v, s3, s2, s1, cp[P_GAIN])
+    else:  # z follows the gap in closed form: s2 held through the substep's stages
+        z = bouc_wen_z_from(s2, phase0, (r - s3) - w0)
+        yd, _, Fd = bouc_wen_rates(r, v, s3, z, s1, cp[P_GAIN])
+        zd = 0.0
+    a_pan = -(F_rest + Fd) * inv_m
+    mode = cp[P_MODE]
+    if mode == MR_CONSTANT:
+        u_cmd = cp[P_EXTRA]
+    elif mode == MR_SH_ADD:
+        al = cp[P_EXTRA]
+        if a_pan * a_pan - al * al * vs * vs <= 0.0:
+            u_cmd = cp[P_ALPHA] if vs * v > 0.0 else 0.0
+        else:
+            u_cmd = cp[P_ALPHA] if a_pan * v > 0.0 else 0.0
+    else:  # on-off skyhook on the voltage
+        u_cmd = cp[P_ALPHA] if vs * v > 0.0 else 0.0
+    ds1 = -MR_ETA * (s1 - u_cmd)  # Eq. (11): the voltage's first-order filter
+    return a_pan - a_base, dvb, ds1, zd, yd, Fd, a_pan
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _valve_rates(cp, r, v, vb, s1, a_base, F_rest, inv_m):
+    """The orifice valve's rates (:func:`controlled_rates`): the valve's position in ``s1``."""
+    # an orifice damper whose valve moves between two orifices (Eqs. 2.6-2.8 for each):
+    # the open orifice's force plus the valve state's share of the difference, exactly
+    # the orifice damper when the two are one
     vs = v + vb
     dvb = a_base - cp[P_OMEGA_HP] * vb
     ds1 = 0.0
-    ds2 = 0.0
-    ds3 = 0.0
+    F_soft = damper_eval(v, cp[P_SOFT], cp[P_SOFT + 1], cp[P_SOFT + 2], cp[P_SOFT + 3])
+    F_hard = damper_eval(v, cp[P_HARD], cp[P_HARD + 1], cp[P_HARD + 2], cp[P_HARD + 3])
+    closed = 1.0 if vs * v > 0.0 else 0.0  # the skyhook's switch
+    if cp[P_TAU] > 0.0:
+        Fd = F_soft + s1 * (F_hard - F_soft)
+        ds1 = (closed - s1) * cp[P_RATE]
+    else:
+        Fd = F_soft + closed * (F_hard - F_soft)
+    a_pan = -(F_rest + Fd) * inv_m
+    return a_pan - a_base, dvb, ds1, 0.0, 0.0, Fd, a_pan
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _lqr_rates(cp, r, v, vb, s1, a_base, F_rest, inv_m):
+    """The active force's rates (:func:`controlled_rates`): the lagged force in ``s1``."""
+    dvb = a_base - cp[P_OMEGA_HP] * vb
+    ds1 = 0.0
+    F_cmd = _lqr_command(cp, r, v, vb)
+    if cp[P_TAU] > 0.0:
+        Fd = cp[P_C_MIN] * v + s1
+        ds1 = (F_cmd - s1) * cp[P_RATE]
+    else:
+        Fd = cp[P_C_MIN] * v + F_cmd
+    a_pan = -(F_rest + Fd) * inv_m
+    return a_pan - a_base, dvb, ds1, 0.0, 0.0, Fd, a_pan
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _hook_rates(kind, cp, r, v, vb, s1, a_base, F_rest, inv_m):
+    """The rates of the skyhook, groundhook, hybrid and SH-ADD laws
+    (:func:`controlled_rates`): the lagged damping coefficient, or the ideal actuator's
+    force, in ``s1``."""
+    vs = v + vb
+    dvb = a_base - cp[P_OMEGA_HP] * vb
+    ds1 = 0.0
     tau = cp[P_TAU]
-    if kind == MR:
-        w0, phase0 = gap0
-        if math.isnan(w0):
-            yd, zd, Fd = bouc_wen_rates(r, v, s3, s2, s1, cp[P_GAIN])
-        else:  # z follows the gap in closed form: s2 held through the substep's stages
-            z = bouc_wen_z_from(s2, phase0, (r - s3) - w0)
-            yd, _, Fd = bouc_wen_rates(r, v, s3, z, s1, cp[P_GAIN])
-            zd = 0.0
-        a_pan = -(F_rest + Fd) * inv_m
-        mode = cp[P_MODE]
-        if mode == MR_CONSTANT:
-            u_cmd = cp[P_EXTRA]
-        elif mode == MR_SH_ADD:
-            al = cp[P_EXTRA]
-            if a_pan * a_pan - al * al * vs * vs <= 0.0:
-                u_cmd = cp[P_ALPHA] if vs * v > 0.0 else 0.0
-            else:
-                u_cmd = cp[P_ALPHA] if a_pan * v > 0.0 else 0.0
-        else:  # on-off skyhook on the voltage
-            u_cmd = cp[P_ALPHA] if vs * v > 0.0 else 0.0
-        ds1 = -MR_ETA * (s1 - u_cmd)  # Eq. (11): the voltage's first-order filter
-        ds2 = zd
-        ds3 = yd
-    elif kind == VALVE:
-        # an orifice damper whose valve moves between two orifices (Eqs. 2.6-2.8 for
-        # each): the open orifice's force plus the valve state's share of the difference,
-        # exactly the orifice damper when the two are one
-        F_soft = damper_eval(v, cp[P_SOFT], cp[P_SOFT + 1], cp[P_SOFT + 2], cp[P_SOFT + 3])
-        F_hard = damper_eval(v, cp[P_HARD], cp[P_HARD + 1], cp[P_HARD + 2], cp[P_HARD + 3])
-        closed = 1.0 if vs * v > 0.0 else 0.0  # the skyhook's switch
-        if tau > 0.0:
-            Fd = F_soft + s1 * (F_hard - F_soft)
-            ds1 = (closed - s1) * cp[P_RATE]
-        else:
-            Fd = F_soft + closed * (F_hard - F_soft)
-        a_pan = -(F_rest + Fd) * inv_m
-    elif kind == LQR:
-        F_cmd = _lqr_command(cp, r, v, vb)
-        if tau > 0.0:
-            Fd = cp[P_C_MIN] * v + s1
-            ds1 = (F_cmd - s1) * cp[P_RATE]
-        else:
-            Fd = cp[P_C_MIN] * v + F_cmd
-        a_pan = -(F_rest + Fd) * inv_m
-    elif cp[P_MODE] == MODE_IDEAL and kind != SH_ADD:
+    if cp[P_MODE] == MODE_IDEAL and kind != SH_ADD:
         # an actuator delivering the wanted force exactly, on top of a passive c_min
         want = cp[P_GAIN] * vs if kind == SKYHOOK else -cp[P_GAIN] * vb
         if kind == HYBRID:
@@ -357,7 +472,7 @@ def controlled_rates(kind, cp, r, v, vb, s1, s2, s3, a_base, F_rest, inv_m, gap0
     else:  # instantaneous (not SH-ADD: its command depends on the force it sets)
         Fd = damping_command(kind, cp, v, vs, vb, 0.0) * v
         a_pan = -(F_rest + Fd) * inv_m
-    return a_pan - a_base, dvb, ds1, ds2, ds3, Fd, a_pan
+    return a_pan - a_base, dvb, ds1, 0.0, 0.0, Fd, a_pan
 
 
 @njit(cache=True, nogil=True)

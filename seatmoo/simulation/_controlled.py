@@ -2,8 +2,9 @@
 
 Called by :func:`seatmoo.simulation.simulate_batch` when ``control`` is given (never
 otherwise: the passive seat's path does not pass here). The rows run through the
-compiled controlled-seat integrator (:func:`seatmoo.simulation._kernel.control.run_controlled`) or,
-with ``method="reference"``, through
+compiled controlled-seat integrator of their controller's kind
+(:data:`seatmoo.simulation._kernel.control.RUN_CONTROLLED`) or, with
+``method="reference"``, through
 :func:`seatmoo.simulation.reference.reference_controlled_summary`.
 """
 
@@ -80,12 +81,14 @@ def control_rows(control, X, P):
 
 
 def _fast_chunk(C, rec, h, L, X, P, kind, CP, r0, f0, sos, i_start, band, width):
-    from seatmoo.simulation._kernel.control import run_controlled
+    from seatmoo.simulation._kernel.control import RUN_CONTROLLED
 
+    run_controlled = RUN_CONTROLLED[kind]
     extra = np.zeros((X.shape[0], width))
-    args = (C, rec, h, L, X, P, kind, CP, r0, f0, sos, i_start, band, extra)
+    args = (C, rec, h, L, X, P, CP, r0, f0, sos, i_start, band, extra)
     what = "controlled-damper simulator"
-    compile_notice(run_controlled, args, f"the {what}", COMPILE_SECONDS[what])
+    name = run_controlled.__name__.removeprefix("_run_").replace("_", "-")
+    compile_notice(run_controlled, args, f"the {what} ({name})", COMPILE_SECONDS[what])
     out = run_controlled(*args)
     return (*out, extra)
 

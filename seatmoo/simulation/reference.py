@@ -405,7 +405,8 @@ def reference_controlled_summary(
 ):  # fmt: skip
     """Reference summary of one design with a controlled damper.
 
-    The same equations as :func:`seatmoo.simulation._kernel.control.run_controlled` (the laws of
+    The same equations as the compiled integrator's
+    (:data:`seatmoo.simulation._kernel.control.RUN_CONTROLLED`, the laws of
     :mod:`seatmoo.control.laws`), solved by :func:`scipy.integrate.solve_ivp` with
     tight tolerances (at most one sample interval a step, so that no switch of an
     on-off law is stepped over unseen), sampled :data:`OVERSAMPLE` times per sample

@@ -435,3 +435,76 @@ def test_lqr_gains_against_scipy():
     c = ActiveLQR(q_r=q_r[0], q_v=q_v[0], c_min=c_min[0], f_hp=f_hp[0])
     np.testing.assert_array_equal(c.gains(k[0], m[0]), lqr_gains(*[[a[0]] for a in (
         k, m, c_min, q_r, q_v, f_hp)])[0])  # fmt: skip
+
+
+# ------------------------------------------------- one integrator per controller kind
+def _controller_classes(cls):
+    for sub in cls.__subclasses__():
+        yield sub
+        yield from _controller_classes(sub)
+
+
+def test_every_controller_kind_has_its_integrator():
+    # the compiled integrator is compiled per kind (the kind a constant of its code): a
+    # controller class without its entry would be refused by simulate, not run
+    from seatmoo.control.controllers import Controller
+    from seatmoo.control.laws import FAMILY
+    from seatmoo.simulation._kernel.control import RUN_CONTROLLED
+
+    kinds = {c.kind for c in _controller_classes(Controller)}
+    assert kinds == set(RUN_CONTROLLED) == set(FAMILY)
+    assert len(kinds) == len(list(_controller_classes(Controller)))  # one kind a class
+
+
+def _family_caller(family):
+    """A compiled caller of ``family_rates`` with ``family`` a constant of its code (as
+    the integrator's entries call it)."""
+    from numba import njit
+
+    from seatmoo.control import laws
+
+    @njit
+    def call(kind, cp, x, a_base, F_rest, inv_m, gap0):
+        return laws.family_rates(
+            family, kind, cp, x[0], x[1], x[2], x[3], x[4], x[5], a_base, F_rest, inv_m, gap0
+        )
+
+    return call
+
+
+@pytest.mark.parametrize(
+    "control",
+    [
+        *CONTROLLERS,
+        Skyhook(mode="ideal", tau=0.01),
+        SkyhookADD(),
+        Skyhook(tau=0.0),
+        MRDamper(command="sh-add"),
+        ActiveLQR(tau=0.01),
+    ],  # fmt: skip
+    ids=lambda c: f"{c.name}",
+)
+def test_each_integrators_law_is_the_reference_solvers(control):
+    # the compiled integrator of a kind takes its law through family_rates (chosen when
+    # it is compiled), the reference solver through controlled_rates (chosen at run
+    # time): the same function of the state, bit for bit, on random states
+    from seatmoo.control.laws import FAMILY, MR_Z_MAX, bouc_wen_phase, controlled_rates
+    from seatmoo.simulation._controlled import control_rows
+
+    rng = np.random.default_rng(control.kind)
+    p = SeatParameters()
+    X = np.array([[1.39e-3, 2.1e-3, 4.36e-3, 12.0]])
+    kind, CP = control_rows(control, X, p.as_array()[None, :])
+    call = _family_caller(FAMILY[kind])
+    for _ in range(50):
+        x = (rng.normal(0, 0.02), rng.normal(0, 0.2), rng.normal(0, 0.2),
+             rng.uniform(0, 2.0) if kind == MRDamper.kind else rng.normal(0, 300.0),
+             rng.uniform(-1, 1) * MR_Z_MAX, rng.normal(0, 0.02))  # fmt: skip
+        a, F, inv_m = rng.normal(0, 2.0), rng.normal(0, 50.0), 1.0 / 20.0
+        gaps = [(math.nan, math.nan)]
+        if kind == MRDamper.kind:
+            gaps.append((x[0] - x[5] + rng.normal(0, 1e-4), bouc_wen_phase(x[4])))
+        for gap0 in gaps:
+            want = controlled_rates(kind, CP[0], *x, a, F, inv_m, gap0)
+            got = call(kind, CP[0], x, a, F, inv_m, gap0)
+            assert got == want
