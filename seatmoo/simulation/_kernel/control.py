@@ -25,8 +25,9 @@ next substep's first stage (four evaluations a substep, in one loop: the law is 
 into it once). The integrator is compiled once for each controller kind
 (:data:`RUN_CONTROLLED`): the kind is a constant of its code, its law the only one in it
 (:func:`seatmoo.control.laws.family_rates`), so that no branch on the kind is left to run
-(1.19-1.61 times the passive seat's time against 1.67-2.27 with one integrator for all
-the kinds; the same bits; 28-37 s to compile each against 54 s for the one). The
+(1.15-1.75 times the passive seat's time against 1.67-2.27 with one integrator for all
+the kinds, the MR damper 11.2 against 12.8; the same bits; 28-37 s to compile each
+against 54 s for the one). The
 substeps per step come
 from one eigenvalue bound, not from counts added; an on-off law takes
 :data:`N_SWITCH` substeps in a step where it may switch. The
