@@ -222,22 +222,102 @@ def damping_command(kind, cp, v, vs, vb, a_pan):
       switch) or ``a^2 > alpha^2 vs^2`` and ``a v > 0`` (the acceleration-driven
       damper's), else ``c_min``.
     """
-    c_min, c_max = cp[P_C_MIN], cp[P_C_MAX]
     if kind == SH_ADD:
-        al = cp[P_ALPHA]
-        if a_pan * a_pan - al * al * vs * vs <= 0.0:
-            return c_max if vs * v > 0.0 else c_min
-        return c_max if a_pan * v > 0.0 else c_min
+        return _sh_add_command(cp, v, vs, a_pan)
     if kind == SKYHOOK:
-        want = cp[P_GAIN] * vs
-    elif kind == GROUNDHOOK:
-        want = -cp[P_GAIN] * vb
-    else:  # HYBRID
-        al = cp[P_ALPHA]
-        want = cp[P_GAIN] * (al * vs - (1.0 - al) * vb)
+        return _skyhook_command(cp, v, vs)
+    if kind == GROUNDHOOK:
+        return _groundhook_command(cp, v, vb)
+    return _hybrid_command(cp, v, vs, vb)
+
+
+def hook_command(kind, cp, v, vs, vb, a_pan):
+    """:func:`damping_command` of a kind known when the code is compiled (compiled code only).
+
+    Parameters
+    ----------
+    kind : int
+        A constant of the compiled function (:data:`SKYHOOK`, :data:`GROUNDHOOK`,
+        :data:`HYBRID` or :data:`SH_ADD`): the compiler takes that law's command alone,
+        inlined (not a constant: :func:`damping_command`, which chooses at run time).
+    cp, v, vs, vb, a_pan
+        As :func:`damping_command`.
+
+    Returns
+    -------
+    float
+        :func:`damping_command`'s, the same bits.
+    """
+    raise TypeError("hook_command is called from compiled code, with a constant kind")
+
+
+@overload(hook_command, inline="always", prefer_literal=True, jit_options={"nogil": True})
+def _hook_command(kind, cp, v, vs, vb, a_pan):
+    value = getattr(kind, "literal_value", None)
+    if value == SH_ADD:
+
+        def command(kind, cp, v, vs, vb, a_pan):
+            return _sh_add_command(cp, v, vs, a_pan)
+
+    elif value == SKYHOOK:
+
+        def command(kind, cp, v, vs, vb, a_pan):
+            return _skyhook_command(cp, v, vs)
+
+    elif value == GROUNDHOOK:
+
+        def command(kind, cp, v, vs, vb, a_pan):
+            return _groundhook_command(cp, v, vb)
+
+    elif value == HYBRID:
+
+        def command(kind, cp, v, vs, vb, a_pan):
+            return _hybrid_command(cp, v, vs, vb)
+
+    else:  # not a constant: chosen at run time
+
+        def command(kind, cp, v, vs, vb, a_pan):
+            return damping_command(kind, cp, v, vs, vb, a_pan)
+
+    return command
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _mode_command(cp, want, v):
+    """The damping for the wanted force ``want`` at ``v``: on-off or clipped."""
+    c_min, c_max = cp[P_C_MIN], cp[P_C_MAX]
     if cp[P_MODE] == MODE_ON_OFF:
         return c_max if want * v > 0.0 else c_min
     return _clip_coefficient(want, v, c_min, c_max)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _skyhook_command(cp, v, vs):
+    """The skyhook's command (:func:`damping_command`)."""
+    return _mode_command(cp, cp[P_GAIN] * vs, v)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _groundhook_command(cp, v, vb):
+    """The groundhook's command (:func:`damping_command`)."""
+    return _mode_command(cp, -cp[P_GAIN] * vb, v)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _hybrid_command(cp, v, vs, vb):
+    """The hybrid's command (:func:`damping_command`)."""
+    al = cp[P_ALPHA]
+    return _mode_command(cp, cp[P_GAIN] * (al * vs - (1.0 - al) * vb), v)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _sh_add_command(cp, v, vs, a_pan):
+    """SH-ADD's command (:func:`damping_command`)."""
+    c_min, c_max = cp[P_C_MIN], cp[P_C_MAX]
+    al = cp[P_ALPHA]
+    if a_pan * a_pan - al * al * vs * vs <= 0.0:
+        return c_max if vs * v > 0.0 else c_min
+    return c_max if a_pan * v > 0.0 else c_min
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -335,16 +415,16 @@ def family_rates(family, kind, cp, r, v, vb, s1, s2, s3, a_base, F_rest, inv_m, 
     raise TypeError("family_rates is called from compiled code, with a constant family")
 
 
-# Inlined where it is called, as the laws it picks are (a call would cost 35 % more time
-# in the integrator). numba's check of its intermediate code warns, on Python 3.11,
-# that variables of a function inlined through an overload are "not in scope"
-# (numba/numba#7802, #9489): a check of numba's own bookkeeping, not of the numbers,
-# which tests/simulation/test_control.py holds against the reference solver. Only the
-# warnings of this overload's inlined code are silenced (its names begin with its own);
-# pyproject.toml gives pytest the same filter.
+# Inlined where they are called, as the laws they pick are (a call would cost 35 % more
+# time in the integrator, hook_command as a call up to 20 % more). numba's check of its
+# intermediate code warns, on Python 3.11, that variables of a function inlined through
+# an overload are "not in scope" (numba/numba#7802, #9489): a check of numba's own
+# bookkeeping, not of the numbers, which tests/simulation/test_control.py holds against
+# the reference solver. Only the warnings of these overloads' inlined code are silenced
+# (their names begin with the overloads'); pyproject.toml gives pytest the same filter.
 warnings.filterwarnings(
     "ignore",
-    message=r"variable '_family_rates__locals__",
+    message=r"variable '_(family_rates|hook_command)__locals__",
     category=NumbaIRAssumptionWarning,
 )
 
@@ -468,9 +548,9 @@ def _hook_rates(kind, cp, r, v, vb, s1, a_base, F_rest, inv_m):
     elif tau > 0.0:
         Fd = s1 * v  # the lagged damping coefficient
         a_pan = -(F_rest + Fd) * inv_m
-        ds1 = (damping_command(kind, cp, v, vs, vb, a_pan) - s1) * cp[P_RATE]
+        ds1 = (hook_command(kind, cp, v, vs, vb, a_pan) - s1) * cp[P_RATE]
     else:  # instantaneous (not SH-ADD: its command depends on the force it sets)
-        Fd = damping_command(kind, cp, v, vs, vb, 0.0) * v
+        Fd = hook_command(kind, cp, v, vs, vb, 0.0) * v
         a_pan = -(F_rest + Fd) * inv_m
     return a_pan - a_base, dvb, ds1, 0.0, 0.0, Fd, a_pan
 

@@ -456,15 +456,16 @@ def test_every_controller_kind_has_its_integrator():
     assert len(kinds) == len(list(_controller_classes(Controller)))  # one kind a class
 
 
-def _family_caller(family):
-    """A compiled caller of ``family_rates`` with ``family`` a constant of its code (as
-    the integrator's entries call it)."""
+def _law_caller(family, kind):
+    """A compiled caller of ``family_rates`` with ``family`` and ``kind`` constants of its
+    code, as the integrator's entries call it (the law and its command chosen when it is
+    compiled: :func:`seatmoo.control.laws.hook_command` too)."""
     from numba import njit
 
     from seatmoo.control import laws
 
     @njit
-    def call(kind, cp, x, a_base, F_rest, inv_m, gap0):
+    def call(cp, x, a_base, F_rest, inv_m, gap0):
         return laws.family_rates(
             family, kind, cp, x[0], x[1], x[2], x[3], x[4], x[5], a_base, F_rest, inv_m, gap0
         )
@@ -485,9 +486,10 @@ def _family_caller(family):
     ids=lambda c: f"{c.name}",
 )
 def test_each_integrators_law_is_the_reference_solvers(control):
-    # the compiled integrator of a kind takes its law through family_rates (chosen when
-    # it is compiled), the reference solver through controlled_rates (chosen at run
-    # time): the same function of the state, bit for bit, on random states
+    # the compiled integrator of a kind takes its law through family_rates and
+    # hook_command (chosen when it is compiled), the reference solver through
+    # controlled_rates and damping_command (chosen at run time): the same function of
+    # the state, bit for bit, on random states
     from seatmoo.control.laws import FAMILY, MR_Z_MAX, bouc_wen_phase, controlled_rates
     from seatmoo.simulation._controlled import control_rows
 
@@ -495,7 +497,7 @@ def test_each_integrators_law_is_the_reference_solvers(control):
     p = SeatParameters()
     X = np.array([[1.39e-3, 2.1e-3, 4.36e-3, 12.0]])
     kind, CP = control_rows(control, X, p.as_array()[None, :])
-    call = _family_caller(FAMILY[kind])
+    call = _law_caller(FAMILY[kind], kind)
     for _ in range(50):
         x = (rng.normal(0, 0.02), rng.normal(0, 0.2), rng.normal(0, 0.2),
              rng.uniform(0, 2.0) if kind == MRDamper.kind else rng.normal(0, 300.0),
@@ -506,5 +508,5 @@ def test_each_integrators_law_is_the_reference_solvers(control):
             gaps.append((x[0] - x[5] + rng.normal(0, 1e-4), bouc_wen_phase(x[4])))
         for gap0 in gaps:
             want = controlled_rates(kind, CP[0], *x, a, F, inv_m, gap0)
-            got = call(kind, CP[0], x, a, F, inv_m, gap0)
+            got = call(CP[0], x, a, F, inv_m, gap0)
             assert got == want

@@ -12,14 +12,15 @@ count and ``exp`` is the four-lane exponential.
 #: for the one-time message of :func:`seatmoo._jitcache.compile_notice`. Measured with a
 #: fresh NUMBA_CACHE_DIR on one core of an x86-64 machine (process time of the first
 #: ``simulate`` of one design): 48 s for the simulator, 59 s more for the extra
-#: objectives, 28-37 s for the controlled-damper simulator of each controller kind (the
-#: simulator is compiled for each kind it meets: 37 s the skyhook's, SH-ADD's and the MR
-#: damper's, 28 s the orifice valve's; 54 s when one integrator held every law, 72 s
+#: objectives, 28-50 s for the controlled-damper simulator of each controller kind (the
+#: simulator is compiled for each kind it meets: 47-50 s the skyhook's, groundhook's and
+#: hybrid's, 38 s SH-ADD's, 36 s the MR damper's, 28 s the orifice valve's; 54 s when one
+#: integrator held every law, 72 s
 #: before the MR damper's Bouc-Wen variable was taken in closed form); the body-mode entry
 #: is taken as the extra objectives', not measured.
 COMPILE_SECONDS = {
     "simulator": 50.0,
     "simulator's extra objectives": 60.0,
     "simulator with the child's body": 60.0,
-    "controlled-damper simulator": 35.0,
+    "controlled-damper simulator": 45.0,
 }

@@ -24,9 +24,10 @@ exactly the operations it would do alone). The rates at a substep's end serve as
 next substep's first stage (four evaluations a substep, in one loop: the law is compiled
 into it once). The integrator is compiled once for each controller kind
 (:data:`RUN_CONTROLLED`): the kind is a constant of its code, its law the only one in it
-(:func:`seatmoo.control.laws.family_rates`), so that no branch on the kind is left to run
-(1.15-1.75 times the passive seat's time against 1.67-2.27 with one integrator for all
-the kinds, the MR damper 11.2 against 12.8; the same bits; 28-37 s to compile each
+(:func:`seatmoo.control.laws.family_rates`, with the semi-active command
+:func:`seatmoo.control.laws.hook_command`), so that no branch on the kind is left to run
+(1.19-1.59 times the passive seat's time against 1.67-2.27 with one integrator for all
+the kinds, the MR damper 11.5 against 12.8; the same bits; 28-50 s to compile each
 against 54 s for the one). The
 substeps per step come
 from one eigenvalue bound, not from counts added; an on-off law takes
