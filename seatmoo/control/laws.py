@@ -224,11 +224,7 @@ def damping_command(kind, cp, v, vs, vb, a_pan):
     """
     if kind == SH_ADD:
         return _sh_add_command(cp, v, vs, a_pan)
-    if kind == SKYHOOK:
-        return _skyhook_command(cp, v, vs)
-    if kind == GROUNDHOOK:
-        return _groundhook_command(cp, v, vb)
-    return _hybrid_command(cp, v, vs, vb)
+    return _mode_command(cp, wanted_force(kind, cp, vs, vb), v)
 
 
 def hook_command(kind, cp, v, vs, vb, a_pan):
@@ -259,20 +255,10 @@ def _hook_command(kind, cp, v, vs, vb, a_pan):
         def command(kind, cp, v, vs, vb, a_pan):
             return _sh_add_command(cp, v, vs, a_pan)
 
-    elif value == SKYHOOK:
+    elif value in (SKYHOOK, GROUNDHOOK, HYBRID):  # the kind a constant: its force alone
 
         def command(kind, cp, v, vs, vb, a_pan):
-            return _skyhook_command(cp, v, vs)
-
-    elif value == GROUNDHOOK:
-
-        def command(kind, cp, v, vs, vb, a_pan):
-            return _groundhook_command(cp, v, vb)
-
-    elif value == HYBRID:
-
-        def command(kind, cp, v, vs, vb, a_pan):
-            return _hybrid_command(cp, v, vs, vb)
+            return _mode_command(cp, wanted_force(kind, cp, vs, vb), v)
 
     else:  # not a constant: chosen at run time
 
@@ -292,22 +278,38 @@ def _mode_command(cp, want, v):
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _skyhook_command(cp, v, vs):
-    """The skyhook's command (:func:`damping_command`)."""
-    return _mode_command(cp, cp[P_GAIN] * vs, v)
+def wanted_force(kind, cp, vs, vb):
+    """The force [N] the skyhook, groundhook or hybrid law wants (:func:`damping_command`).
+
+    Parameters
+    ----------
+    kind : int
+        :data:`SKYHOOK` (``c_sky vs``), :data:`GROUNDHOOK` (``-c_gnd vb``) or
+        :data:`HYBRID` (``c_ref (alpha vs - (1 - alpha) vb)``).
+    cp : ndarray
+        The controller's parameter row.
+    vs, vb : float
+        The absolute velocities of pan and base [m/s].
+
+    Returns
+    -------
+    float
+        The force: a semi-active damper's command (:func:`damping_command`), an ideal
+        actuator's force.
+    """
+    if kind == SKYHOOK:
+        return cp[P_GAIN] * vs
+    if kind == GROUNDHOOK:
+        return -cp[P_GAIN] * vb
+    al = cp[P_ALPHA]  # HYBRID
+    return cp[P_GAIN] * (al * vs - (1.0 - al) * vb)
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _groundhook_command(cp, v, vb):
-    """The groundhook's command (:func:`damping_command`)."""
-    return _mode_command(cp, -cp[P_GAIN] * vb, v)
-
-
-@njit(cache=True, nogil=True, inline="always")
-def _hybrid_command(cp, v, vs, vb):
-    """The hybrid's command (:func:`damping_command`)."""
-    al = cp[P_ALPHA]
-    return _mode_command(cp, cp[P_GAIN] * (al * vs - (1.0 - al) * vb), v)
+def _base_velocity_rate(cp, vb, a_base):
+    """``vb'`` [m/s^2]: the leaky integrator of the base acceleration (module notes),
+    ``a_base - omega_hp vb``."""
+    return a_base - cp[P_OMEGA_HP] * vb
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -465,7 +467,7 @@ def _mr_rates(cp, r, v, vb, s1, s2, s3, a_base, F_rest, inv_m, gap0):
     """The MR damper's rates (:func:`controlled_rates`): Spencer et al.'s model driven by
     the filtered voltage ``s1``, with ``z`` in ``s2`` and ``y`` in ``s3``."""
     vs = v + vb
-    dvb = a_base - cp[P_OMEGA_HP] * vb
+    dvb = _base_velocity_rate(cp, vb, a_base)
     w0, phase0 = gap0
     if math.isnan(w0):
         yd, zd, Fd = bouc_wen_rates(r, v, s3, s2, s1, cp[P_GAIN])
@@ -496,7 +498,7 @@ def _valve_rates(cp, r, v, vb, s1, a_base, F_rest, inv_m):
     # the open orifice's force plus the valve state's share of the difference, exactly
     # the orifice damper when the two are one
     vs = v + vb
-    dvb = a_base - cp[P_OMEGA_HP] * vb
+    dvb = _base_velocity_rate(cp, vb, a_base)
     ds1 = 0.0
     F_soft = damper_eval(v, cp[P_SOFT], cp[P_SOFT + 1], cp[P_SOFT + 2], cp[P_SOFT + 3])
     F_hard = damper_eval(v, cp[P_HARD], cp[P_HARD + 1], cp[P_HARD + 2], cp[P_HARD + 3])
@@ -513,7 +515,7 @@ def _valve_rates(cp, r, v, vb, s1, a_base, F_rest, inv_m):
 @njit(cache=True, nogil=True, inline="always")
 def _lqr_rates(cp, r, v, vb, s1, a_base, F_rest, inv_m):
     """The active force's rates (:func:`controlled_rates`): the lagged force in ``s1``."""
-    dvb = a_base - cp[P_OMEGA_HP] * vb
+    dvb = _base_velocity_rate(cp, vb, a_base)
     ds1 = 0.0
     F_cmd = _lqr_command(cp, r, v, vb)
     if cp[P_TAU] > 0.0:
@@ -531,14 +533,12 @@ def _hook_rates(kind, cp, r, v, vb, s1, a_base, F_rest, inv_m):
     (:func:`controlled_rates`): the lagged damping coefficient, or the ideal actuator's
     force, in ``s1``."""
     vs = v + vb
-    dvb = a_base - cp[P_OMEGA_HP] * vb
+    dvb = _base_velocity_rate(cp, vb, a_base)
     ds1 = 0.0
     tau = cp[P_TAU]
     if cp[P_MODE] == MODE_IDEAL and kind != SH_ADD:
         # an actuator delivering the wanted force exactly, on top of a passive c_min
-        want = cp[P_GAIN] * vs if kind == SKYHOOK else -cp[P_GAIN] * vb
-        if kind == HYBRID:
-            want = cp[P_GAIN] * (cp[P_ALPHA] * vs - (1.0 - cp[P_ALPHA]) * vb)
+        want = wanted_force(kind, cp, vs, vb)
         if tau > 0.0:
             Fd = cp[P_C_MIN] * v + s1
             ds1 = (want - s1) * cp[P_RATE]
