@@ -141,7 +141,6 @@ def bouc_wen_rates(x, xd, y, z, u, scale):
 assert MR_N == 2.0 and MR_GAMMA == MR_BETA, "bouc_wen_z is the closed form for n = 2, gamma = beta"
 #: ``(gamma + beta) z_max`` [1/m]: the loading branch's ``z = z_max tanh(K w + atanh(z0/z_max))``.
 MR_TANH_RATE = (MR_GAMMA + MR_BETA) * MR_Z_MAX
-_ATANH_EDGE = 1.0 - 2.0**-52
 
 
 @njit(cache=True, nogil=True)
@@ -154,27 +153,43 @@ def bouc_wen_z(z0, dw):
     crosses zero; loading it follows ``z_max tanh((gamma + beta) z_max dw + atanh(z0/z_max))``
     towards ``sgn(dw) z_max``.
     """
-    return bouc_wen_z_from(z0, bouc_wen_phase(z0), dw)
+    return bouc_wen_z_from(z0, bouc_wen_ratio(z0), dw)
 
 
 @njit(cache=True, nogil=True, inline="always")
-def bouc_wen_phase(z0):
-    """``atanh(z0/z_max)``: where ``z0`` lies on the loading branch (:func:`bouc_wen_z`)."""
-    return math.atanh(min(max(z0 / MR_Z_MAX, -_ATANH_EDGE), _ATANH_EDGE))
+def bouc_wen_ratio(z0):
+    """``z0/z_max`` in ``[-1, 1]``: where ``z0`` lies on the loading branch
+    (:func:`bouc_wen_z`)."""
+    return min(max(z0 * (1.0 / MR_Z_MAX), -1.0), 1.0)
 
 
 @njit(cache=True, nogil=True, inline="always")
-def bouc_wen_z_from(z0, phase, dw):
-    """:func:`bouc_wen_z` given ``phase = bouc_wen_phase(z0)`` (the compiled integrator takes
-    it once a substep)."""
+def _tanh(u):
+    """``tanh(u)`` from ``expm1`` (to a few units in the last place; a third of the time of
+    ``math.tanh`` in the compiled integrator's inner loop)."""
+    e = math.expm1(-2.0 * abs(u))
+    t = -e / (2.0 + e)
+    return t if u >= 0.0 else -t
+
+
+@njit(cache=True, nogil=True, inline="always")
+def bouc_wen_z_from(z0, ratio, dw):
+    """:func:`bouc_wen_z` given ``ratio = bouc_wen_ratio(z0)`` (the compiled integrator takes
+    it once a substep).
+
+    The loading branch as ``z_max (t + z0/z_max)/(1 + t z0/z_max)`` with ``t = tanh(K dw)``:
+    ``tanh`` of the sum ``K dw + atanh(z0/z_max)``, without the ``atanh``. Loading, ``t``
+    and ``z0`` have one sign, so that neither sum cancels.
+    """
     if dw == 0.0:
         return z0
     if z0 * dw < 0.0:  # unloading: dz/dw = A (gamma = beta) until z = 0
         dz = MR_A * dw
         if abs(dz) <= abs(z0):
             return z0 + dz
-        return MR_Z_MAX * math.tanh(MR_TANH_RATE * (dw + z0 / MR_A))  # on, past z = 0
-    return MR_Z_MAX * math.tanh(MR_TANH_RATE * dw + phase)
+        return MR_Z_MAX * _tanh(MR_TANH_RATE * (dw + z0 / MR_A))  # on, past z = 0
+    t = _tanh(MR_TANH_RATE * dw)
+    return MR_Z_MAX * ((t + ratio) / (1.0 + t * ratio))
 
 
 @njit(cache=True, nogil=True)
@@ -367,10 +382,10 @@ def controlled_rates(kind, cp, r, v, vb, s1, s2, s3, a_base, F_rest, inv_m, gap0
 
     ``F_rest`` is the spring, bumper and friction force plus the constant force [N] at
     ``(r, v)``: the compiled integrator evaluates the friction's exponentials of four
-    designs at once and passes the sum in. For the MR damper ``gap0 = (w0, phase0)``: NaN
+    designs at once and passes the sum in. For the MR damper ``gap0 = (w0, ratio0)``: NaN
     ``w0`` integrates the Bouc-Wen ``z`` (``s2``) by its rate (the paper's equations, as
     the reference solver does); a number ``w0`` [m] is the gap ``x - y`` at the start of
-    the compiled integrator's substep and ``phase0`` its :func:`bouc_wen_phase`, in which
+    the compiled integrator's substep and ``ratio0`` its :func:`bouc_wen_ratio`, in which
     ``s2`` holds ``z`` at that start (its rate 0) and ``z`` is :func:`bouc_wen_z` of the
     gap's move since (the integrator sets ``s2`` after the substep).
 
@@ -468,26 +483,16 @@ def _mr_rates(cp, r, v, vb, s1, s2, s3, a_base, F_rest, inv_m, gap0):
     the filtered voltage ``s1``, with ``z`` in ``s2`` and ``y`` in ``s3``."""
     vs = v + vb
     dvb = _base_velocity_rate(cp, vb, a_base)
-    w0, phase0 = gap0
+    w0, ratio0 = gap0
     if math.isnan(w0):
         yd, zd, Fd = bouc_wen_rates(r, v, s3, s2, s1, cp[P_GAIN])
     else:  # z follows the gap in closed form: s2 held through the substep's stages
-        z = bouc_wen_z_from(s2, phase0, (r - s3) - w0)
+        z = bouc_wen_z_from(s2, ratio0, (r - s3) - w0)
         yd, _, Fd = bouc_wen_rates(r, v, s3, z, s1, cp[P_GAIN])
         zd = 0.0
     a_pan = -(F_rest + Fd) * inv_m
-    mode = cp[P_MODE]
-    if mode == MR_CONSTANT:
-        u_cmd = cp[P_EXTRA]
-    elif mode == MR_SH_ADD:
-        al = cp[P_EXTRA]
-        if a_pan * a_pan - al * al * vs * vs <= 0.0:
-            u_cmd = cp[P_ALPHA] if vs * v > 0.0 else 0.0
-        else:
-            u_cmd = cp[P_ALPHA] if a_pan * v > 0.0 else 0.0
-    else:  # on-off skyhook on the voltage
-        u_cmd = cp[P_ALPHA] if vs * v > 0.0 else 0.0
-    ds1 = -MR_ETA * (s1 - u_cmd)  # Eq. (11): the voltage's first-order filter
+    # Eq. (11): the voltage's first-order filter
+    ds1 = -MR_ETA * (s1 - _mr_command(cp, v, vs, a_pan))
     return a_pan - a_base, dvb, ds1, zd, yd, Fd, a_pan
 
 
@@ -607,20 +612,51 @@ def control_eigenvalue(kind, cp, inv_m):
 
 
 @njit(cache=True, nogil=True)
-def mr_slope_rate(cp, slope, inv_m):
-    """The MR damper's eigenvalue bound [1/s] from the Bouc-Wen slope ``dz/dw`` (``slope``).
+def mr_slope_rate(cp, slope, inv_m, u):
+    """The MR damper's eigenvalue bound [1/s] from the Bouc-Wen slope ``dz/dw`` (``slope``)
+    at voltages up to ``u`` [V] (:func:`mr_step_voltage`).
 
     With ``z`` a function of the gap ``w = x - y`` (:func:`bouc_wen_z`), ``y' = (alpha z +
     c0 x' + k0 w)/(c0 + c1)`` relaxes at ``(alpha slope + k0)/(c0 + c1)`` and the force
     ``c1 y' + k1 x`` stiffens the seat by ``c1 (alpha slope + k0)/(c0 + c1)``; the slope's
-    part of both, at the largest voltage and the smallest ``c0 + c1``: ``q + sqrt(scale c1
-    q/m)`` with ``q = alpha slope/(c0 + c1)``. ``slope`` is ``A`` where the damper may
-    reverse or unload (the hysteresis loop's steep part) and :func:`bouc_wen_slope` while
-    it slides (nearly 0 once ``z`` is saturated).
+    part of both, at the voltage ``u`` and the smallest ``c0 + c1``: ``q + sqrt(scale c1
+    q/m)`` with ``q = alpha slope/(c0 + c1)`` (both grow with the voltage). ``slope`` is
+    ``A`` where the damper may reverse or unload (the hysteresis loop's steep part) and
+    :func:`bouc_wen_slope` while it slides (nearly 0 once ``z`` is saturated).
     """
-    u = _mr_voltage_max(cp)
     q = (MR_ALPHA_A + MR_ALPHA_B * u) * slope / (MR_C0A + MR_C1A)
     return q + math.sqrt(cp[P_GAIN] * (MR_C1A + MR_C1B * u) * q * inv_m)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def mr_step_voltage(cp, u, v, vb, may_switch):
+    """The highest voltage [V] the MR damper's filter can reach within a step from ``u``.
+
+    The filter ``u' = -eta (u - V)`` moves ``u`` towards the command ``V``, so that
+    within a step in which the command holds it stays below ``max(u, V)``. That holds
+    for the on-off skyhook command (:func:`_mr_command`) unless the pan's absolute or
+    relative velocity may change sign in the step (``may_switch``); the SH-ADD command
+    also switches
+    on the pan's acceleration, whose sign changes are not predicted, and the constant
+    command is its own largest voltage: both take the largest voltage.
+    """
+    if cp[P_MODE] == MR_SKYHOOK and not may_switch:
+        return max(u, _mr_command(cp, v, v + vb, 0.0))
+    return _mr_voltage_max(cp)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _mr_command(cp, v, vs, a_pan):
+    """The MR damper's voltage command [V]: constant, on-off skyhook or SH-ADD."""
+    mode = cp[P_MODE]
+    if mode == MR_CONSTANT:
+        return cp[P_EXTRA]
+    if mode == MR_SH_ADD:
+        al = cp[P_EXTRA]
+        if a_pan * a_pan - al * al * vs * vs <= 0.0:
+            return cp[P_ALPHA] if vs * v > 0.0 else 0.0
+        return cp[P_ALPHA] if a_pan * v > 0.0 else 0.0
+    return cp[P_ALPHA] if vs * v > 0.0 else 0.0  # on-off skyhook on the voltage
 
 
 @njit(cache=True, nogil=True, inline="always")

@@ -153,6 +153,38 @@ def test_bouc_wen_closed_form_against_the_ode(z0_frac, dw):
     assert laws.bouc_wen_z(z0, 0.0) == z0
 
 
+def test_bouc_wen_tanh_against_math():
+    # the closed form's tanh from expm1: within 4 units in the last place of math.tanh
+    # (expm1 and the quotient each round once, math.tanh within 1 ulp), from the
+    # linear range to saturation and through zero
+    from seatmoo.control import laws
+
+    for u in np.concatenate([-np.logspace(-12, 1.5, 200), [0.0], np.logspace(-12, 1.5, 200)]):
+        want = math.tanh(u)
+        assert abs(laws._tanh(u) - want) <= 4 * np.spacing(abs(want)) + 1e-300
+    assert laws._tanh(-0.3) == -laws._tanh(0.3)
+
+
+def test_mr_step_voltage():
+    # the voltage the MR damper's substeps are sized for: the filtered voltage moves
+    # towards the command, so within a step in which the on-off skyhook command holds
+    # it stays below the larger of the two; otherwise the largest voltage
+    from seatmoo.control import laws
+
+    sky = MRDamper(voltage_max=2.0).as_array()
+    assert laws.mr_step_voltage(sky, 0.3, 0.1, 0.05, False) == 2.0  # v_s v > 0: on
+    assert laws.mr_step_voltage(sky, 0.3, 0.1, -0.2, False) == 0.3  # v_s v < 0: off
+    assert laws.mr_step_voltage(sky, 0.3, 0.1, -0.2, True) == 2.0  # may switch
+    add = MRDamper(voltage_max=2.0, command="sh-add").as_array()
+    assert laws.mr_step_voltage(add, 0.3, 0.1, -0.2, False) == 2.0
+    const = MRDamper(voltage_max=2.0, command="constant", voltage=1.5).as_array()
+    assert laws.mr_step_voltage(const, 0.3, 0.1, -0.2, False) == 1.5
+    # the bound the substeps come from grows with the voltage
+    assert laws.mr_slope_rate(sky, laws.MR_A, 0.05, 0.3) < laws.mr_slope_rate(
+        sky, laws.MR_A, 0.05, 2.0
+    )
+
+
 @pytest.mark.slow  # the Radau reference at rtol 1e-11: a few seconds per voltage
 @pytest.mark.parametrize("voltage", [0.0, 0.75, 1.5, 2.25])
 def test_mr_force_loop_against_the_papers_equations(voltage):
@@ -490,7 +522,7 @@ def test_each_integrators_law_is_the_reference_solvers(control):
     # hook_command (chosen when it is compiled), the reference solver through
     # controlled_rates and damping_command (chosen at run time): the same function of
     # the state, bit for bit, on random states
-    from seatmoo.control.laws import FAMILY, MR_Z_MAX, bouc_wen_phase, controlled_rates
+    from seatmoo.control.laws import FAMILY, MR_Z_MAX, bouc_wen_ratio, controlled_rates
     from seatmoo.simulation._controlled import control_rows
 
     rng = np.random.default_rng(control.kind)
@@ -505,7 +537,7 @@ def test_each_integrators_law_is_the_reference_solvers(control):
         a, F, inv_m = rng.normal(0, 2.0), rng.normal(0, 50.0), 1.0 / 20.0
         gaps = [(math.nan, math.nan)]
         if kind == MRDamper.kind:
-            gaps.append((x[0] - x[5] + rng.normal(0, 1e-4), bouc_wen_phase(x[4])))
+            gaps.append((x[0] - x[5] + rng.normal(0, 1e-4), bouc_wen_ratio(x[4])))
         for gap0 in gaps:
             want = controlled_rates(kind, CP[0], *x, a, F, inv_m, gap0)
             got = call(CP[0], x, a, F, inv_m, gap0)

@@ -12,7 +12,8 @@ points, the refinement near the friction zone and the bumper thresholds
 (:func:`seatmoo.simulation._kernel.integrator.interval_substeps`), and the eigenvalue
 bound of the force laws (:func:`seatmoo.simulation._kernel.stiffness.eigenvalue_bound`),
 to which the controller's damping is added (:func:`seatmoo.control.laws.control_eigenvalue`,
-and for the MR damper the velocity-dependent Bouc-Wen rate, step by step); the actuator
+and for the MR damper its Bouc-Wen slope's rate at the step's highest voltage, step by
+step); the actuator
 lag's own eigenvalue is a block apart, taken if larger.
 
 Four designs at a time (:data:`GROUP` lanes, as the passive kernel), classical RK4 on the
@@ -27,7 +28,7 @@ into it once). The integrator is compiled once for each controller kind
 (:func:`seatmoo.control.laws.family_rates`, with the semi-active command
 :func:`seatmoo.control.laws.hook_command`), so that no branch on the kind is left to run
 (1.19-1.59 times the passive seat's time against 1.67-2.27 with one integrator for all
-the kinds, the MR damper 11.5 against 12.8; the same bits; 28-50 s to compile each
+the kinds, the MR damper then 11.5 against 12.8; the same bits; 28-50 s to compile each
 against 54 s for the one). The
 substeps per step come
 from one eigenvalue bound, not from counts added; an on-off law takes
@@ -57,14 +58,15 @@ from seatmoo.control.laws import (
     SH_ADD,
     SKYHOOK,
     VALVE,
-    bouc_wen_phase,
     bouc_wen_rates,
+    bouc_wen_ratio,
     bouc_wen_slope,
     bouc_wen_z_from,
     control_eigenvalue,
     family_rates,
     initial_actuator,
     mr_slope_rate,
+    mr_step_voltage,
     switch_signal,
     switches,
 )
@@ -175,11 +177,11 @@ def _rates4(family, kind, cps, Y, a_t, c, inv_m, f0, W0):
 
 @njit(cache=True, nogil=True, inline="always")
 def _gap(family, x):
-    """The MR damper's gap ``w = x - y`` and the phase of its ``z`` at a substep's start
-    (:func:`seatmoo.control.laws.bouc_wen_phase`); zeros for the other laws (unused)."""
+    """The MR damper's gap ``w = x - y`` and its ``z`` over ``z_max`` at a substep's start
+    (:func:`seatmoo.control.laws.bouc_wen_ratio`); zeros for the other laws (unused)."""
     if family != MR:
         return (0.0, 0.0)
-    return (x[0] - x[5], bouc_wen_phase(x[4]))
+    return (x[0] - x[5], bouc_wen_ratio(x[4]))
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -210,16 +212,19 @@ def _lane_count(acc_rel, Hk, x, yd, a_pan, a_base, g1, g2, v_coul, n_base, famil
     """Substeps of one lane's step: the passive kernel's refinements near the friction
     zone and the bumper thresholds, :data:`N_SWITCH` where an on-off law may switch
     inside the step, and for the MR damper the part of its eigenvalue bound that grows
-    with the Bouc-Wen slope over the step (:func:`seatmoo.control.laws.mr_slope_rate`),
+    with the Bouc-Wen slope over the step (:func:`seatmoo.control.laws.mr_slope_rate`) at
+    the highest voltage the step can reach (:func:`seatmoo.control.laws.mr_step_voltage`),
     added to the lane's bound ``lam``; ``yd`` is the rate of ``y`` at ``x`` (from the lane's
     first stage, which holds it)."""
     nk = interval_substeps(acc_rel, Hk, x[0], x[1], g1, g2, v_coul, n_base, n_base)
-    if switches(kind, cp) and nk < N_SWITCH:
+    may_switch = False
+    if switches(kind, cp):
         # a switch may fall inside the step: the law's signal may change sign (predicted
         # from its rate, with the friction zone's margin). Where the relative velocity
         # changes sign the force c v is zero on either side: no jump to resolve.
         s, ds = switch_signal(kind, cp, x[1], x[2], a_pan, a_base)
-        if abs(s) < 1.5 * abs(ds) * Hk:
+        may_switch = abs(s) < 1.5 * abs(ds) * Hk
+        if may_switch and nk < N_SWITCH:
             nk = N_SWITCH
     if family == MR:
         # the Bouc-Wen slope dz/dw over the step: A (the loop's steep part) unless the
@@ -227,7 +232,13 @@ def _lane_count(acc_rel, Hk, x, yd, a_pan, a_base, g1, g2, v_coul, n_base, famil
         # through the step (a margin of twice the velocity change the step may bring)
         z, d = x[4], x[1] - yd
         sliding = z * d > 0.0 and abs(d) > 2.0 * acc_rel * Hk
-        nk = max(nk, substeps_for(Hk, lam + mr_slope_rate(cp, bouc_wen_slope(z, sliding), inv_m)))
+        # at the highest voltage the step can reach: the command's, unless it may switch,
+        # on the pan's absolute velocity (may_switch) or on the relative velocity, whose
+        # sign change also reverses the damper onto its steep branch
+        reverse = abs(x[1]) < 1.5 * acc_rel * Hk
+        u = mr_step_voltage(cp, x[3], x[1], x[2], may_switch or reverse)
+        slope = bouc_wen_slope(z, sliding)
+        nk = max(nk, substeps_for(Hk, lam + mr_slope_rate(cp, slope, inv_m, u)))
     return nk
 
 
