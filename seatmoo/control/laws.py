@@ -165,8 +165,8 @@ def bouc_wen_ratio(z0):
 
 @njit(cache=True, nogil=True, inline="always")
 def _tanh(u):
-    """``tanh(u)`` from ``expm1`` (to a few units in the last place; a third of the time of
-    ``math.tanh`` in the compiled integrator's inner loop)."""
+    """``tanh(u)`` from ``expm1``, to a few units in the last place (12 ns a call against
+    ``math.tanh``'s 18 ns in a compiled loop, measured on one processor)."""
     e = math.expm1(-2.0 * abs(u))
     t = -e / (2.0 + e)
     return t if u >= 0.0 else -t
@@ -636,11 +636,10 @@ def mr_step_voltage(cp, u, v, vb, may_switch):
     within a step in which the command holds it stays below ``max(u, V)``. That holds
     for the on-off skyhook command (:func:`_mr_command`) unless the pan's absolute or
     relative velocity may change sign in the step (``may_switch``); the SH-ADD command
-    also switches
-    on the pan's acceleration, whose sign changes are not predicted, and the constant
-    command is its own largest voltage: both take the largest voltage.
+    also switches on the pan's acceleration, whose sign changes are not predicted, and
+    the constant command is its own largest voltage: both take the largest voltage.
     """
-    if cp[P_MODE] == MR_SKYHOOK and not may_switch:
+    if cp[P_MODE] == MR_SKYHOOK and not may_switch:  # its command needs no acceleration
         return max(u, _mr_command(cp, v, v + vb, 0.0))
     return _mr_voltage_max(cp)
 

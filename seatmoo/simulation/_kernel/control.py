@@ -13,8 +13,7 @@ points, the refinement near the friction zone and the bumper thresholds
 bound of the force laws (:func:`seatmoo.simulation._kernel.stiffness.eigenvalue_bound`),
 to which the controller's damping is added (:func:`seatmoo.control.laws.control_eigenvalue`,
 and for the MR damper its Bouc-Wen slope's rate at the step's highest voltage, step by
-step); the actuator
-lag's own eigenvalue is a block apart, taken if larger.
+step); the actuator lag's own eigenvalue is a block apart, taken if larger.
 
 Four designs at a time (:data:`GROUP` lanes, as the passive kernel), classical RK4 on the
 eight states of :mod:`seatmoo.control.laws`, steps of ``L`` samples each split in
@@ -207,6 +206,13 @@ def _finite(x):
 
 
 @njit(cache=True, nogil=True, inline="always")
+def _may_change_sign(s, ds, Hk):
+    """Whether ``s``, of rate ``ds``, may change sign within ``Hk`` (predicted from its rate,
+    with a margin of 1.5)."""
+    return abs(s) < 1.5 * abs(ds) * Hk
+
+
+@njit(cache=True, nogil=True, inline="always")
 def _lane_count(acc_rel, Hk, x, yd, a_pan, a_base, g1, g2, v_coul, n_base, family, kind, cp, lam,
                 inv_m):  # fmt: skip
     """Substeps of one lane's step: the passive kernel's refinements near the friction
@@ -219,11 +225,11 @@ def _lane_count(acc_rel, Hk, x, yd, a_pan, a_base, g1, g2, v_coul, n_base, famil
     nk = interval_substeps(acc_rel, Hk, x[0], x[1], g1, g2, v_coul, n_base, n_base)
     may_switch = False
     if switches(kind, cp):
-        # a switch may fall inside the step: the law's signal may change sign (predicted
-        # from its rate, with the friction zone's margin). Where the relative velocity
-        # changes sign the force c v is zero on either side: no jump to resolve.
+        # a switch may fall inside the step: the law's signal may change sign. Where the
+        # relative velocity changes sign the force c v is zero on either side: no jump
+        # to resolve.
         s, ds = switch_signal(kind, cp, x[1], x[2], a_pan, a_base)
-        may_switch = abs(s) < 1.5 * abs(ds) * Hk
+        may_switch = _may_change_sign(s, ds, Hk)
         if may_switch and nk < N_SWITCH:
             nk = N_SWITCH
     if family == MR:
@@ -235,7 +241,7 @@ def _lane_count(acc_rel, Hk, x, yd, a_pan, a_base, g1, g2, v_coul, n_base, famil
         # at the highest voltage the step can reach: the command's, unless it may switch,
         # on the pan's absolute velocity (may_switch) or on the relative velocity, whose
         # sign change also reverses the damper onto its steep branch
-        reverse = abs(x[1]) < 1.5 * acc_rel * Hk
+        reverse = _may_change_sign(x[1], acc_rel, Hk)
         u = mr_step_voltage(cp, x[3], x[1], x[2], may_switch or reverse)
         slope = bouc_wen_slope(z, sliding)
         nk = max(nk, substeps_for(Hk, lam + mr_slope_rate(cp, slope, inv_m, u)))
