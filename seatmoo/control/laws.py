@@ -677,18 +677,26 @@ def switches(kind, cp):
 
 
 @njit(cache=True, nogil=True, inline="always")
-def switch_signal(kind, cp, v, vb, a_pan, a_base):
-    """The signal whose sign, against the relative velocity's, switches the law, and its
-    rate: ``(s, ds/dt)`` [m/s, m/s^2].
+def switch_weights(kind, cp):
+    """Weights ``(w_s, w_b)`` of the signal whose sign, against the relative velocity's,
+    switches the law: ``w_s vs + w_b vb`` of the pan's and the base's absolute
+    velocities (:func:`damping_command`).
 
-    The pan's absolute velocity ``v + vb`` for the skyhook, SH-ADD (its skyhook part) and
-    the MR damper's voltage, the base's ``-vb`` for the groundhook, the hybrid's blend
-    ``alpha vs - (1 - alpha) vb`` (:func:`damping_command`); ``a_pan`` and ``a_base`` are
-    the absolute accelerations of pan and base [m/s^2].
+    ``(1, 0)`` for the skyhook, SH-ADD (its skyhook part), the valve and the MR damper's
+    voltage; ``(0, -1)`` for the groundhook; ``(alpha, alpha - 1)`` for the hybrid's blend.
     """
     if kind == GROUNDHOOK:
-        return -vb, -a_base
+        return 0.0, -1.0
     if kind == HYBRID:
         al = cp[P_ALPHA]
-        return al * (v + vb) - (1.0 - al) * vb, al * a_pan - (1.0 - al) * a_base
-    return v + vb, a_pan
+        return al, -(1.0 - al)
+    return 1.0, 0.0
+
+
+@njit(cache=True, nogil=True, inline="always")
+def switch_signal(kind, cp, v, vb, a_pan, a_base):
+    """The law's switching signal and its rate: ``(s, ds/dt)`` [m/s, m/s^2]
+    (:func:`switch_weights`); ``a_pan`` and ``a_base`` are the absolute accelerations of
+    pan and base [m/s^2]."""
+    w_s, w_b = switch_weights(kind, cp)
+    return w_s * (v + vb) + w_b * vb, w_s * a_pan + w_b * a_base

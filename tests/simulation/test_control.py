@@ -185,6 +185,31 @@ def test_mr_step_voltage():
     )
 
 
+def test_switch_prediction_misses_no_crossing_of_its_model():
+    # the on-off laws' switch prediction: a signal s + ds t + j t^2/2 whose rate changes
+    # by D = |j| H over the step and that reaches zero within it is always flagged (its
+    # margins only add); one that moves away from zero without curvature never is
+    from seatmoo.simulation._kernel.control import _may_change_sign, _may_cross
+
+    H = 5e-3
+    rng = np.random.default_rng(7)
+    crossing = 0
+    for _ in range(20000):
+        s, ds, j = rng.normal(0.0, [1e-3, 0.3, 200.0])
+        roots = np.roots([0.5 * j, ds, s])
+        real = roots[np.isreal(roots)].real
+        if np.any((real >= 0.0) & (real <= H)):
+            crossing += 1
+            assert _may_cross(s, ds, abs(j) * H, H), (s, ds, j)
+    assert crossing > 500  # the sample holds crossings of both kinds
+    # moving away from zero on a straight line: not flagged, where the undirected
+    # prediction flags it
+    assert not _may_cross(1e-4, 0.05, 0.0, H) and _may_change_sign(1e-4, 0.05, H)
+    assert not _may_cross(-1e-4, -0.05, 0.0, H)
+    # towards zero: flagged as before
+    assert _may_cross(1e-4, -0.05, 0.0, H) and _may_cross(-1e-4, 0.05, 0.0, H)
+
+
 @pytest.mark.slow  # the Radau reference at rtol 1e-11: a few seconds per voltage
 @pytest.mark.parametrize("voltage", [0.0, 0.75, 1.5, 2.25])
 def test_mr_force_loop_against_the_papers_equations(voltage):
@@ -257,7 +282,9 @@ CONTROLLERS = [
     Skyhook(),
     Skyhook(mode="on-off"),
     Groundhook(),
+    Groundhook(mode="on-off"),
     Hybrid(alpha=0.7),
+    Hybrid(alpha=0.7, mode="on-off"),  # its signal holds the base's (jerky) velocity
     MRDamper(),
     ActiveLQR(),
     OrificeValve(),

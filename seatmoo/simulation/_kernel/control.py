@@ -67,6 +67,7 @@ from seatmoo.control.laws import (
     mr_slope_rate,
     mr_step_voltage,
     switch_signal,
+    switch_weights,
     switches,
 )
 from seatmoo.forces import (
@@ -207,21 +208,44 @@ def _finite(x):
 
 @njit(cache=True, nogil=True, inline="always")
 def _may_change_sign(s, ds, Hk):
-    """Whether ``s``, of rate ``ds``, may change sign within ``Hk`` (predicted from its rate,
-    with a margin of 1.5)."""
+    """Whether ``s``, of rate ``ds`` in either direction, may change sign within ``Hk``
+    (predicted from its rate, with a margin of 1.5)."""
     return abs(s) < 1.5 * abs(ds) * Hk
 
 
 @njit(cache=True, nogil=True, inline="always")
+def _may_cross(s, ds, D, Hk):
+    """Whether the signal ``s``, of rate ``ds`` whose change over the step is about ``D``,
+    may change sign within ``Hk``.
+
+    Along ``s + ds t + j t^2/2`` with ``|j| <= D/Hk`` it reaches zero within the step only
+    if ``|s| <= (|ds| + D/2) Hk`` where it moves towards zero (``s ds <= 0``), and only if
+    ``|s| <= (D/2 - |ds|) Hk`` where it moves away and its curvature turns it back. The
+    margins: 1.5 on the rate's part (as :func:`_may_change_sign`), 3 on the curvature's,
+    whose ``D`` is in part the change over the previous step (the pan's acceleration at
+    the step's end is not known before it): with 1.5 there, the on-off hybrid's stroke
+    moved 0.62 % from the reference solver's on the test's record, 0.15 % with 3.
+    """
+    if s * ds <= 0.0:
+        return abs(s) < 1.5 * (abs(ds) + D) * Hk
+    return abs(s) < (1.5 * D - abs(ds)) * Hk
+
+
+@njit(cache=True, nogil=True, inline="always")
 def _lane_count(acc_rel, Hk, x, yd, a_pan, a_base, g1, g2, v_coul, n_base, family, kind, cp, lam,
-                inv_m):  # fmt: skip
-    """Substeps of one lane's step: the passive kernel's refinements near the friction
-    zone and the bumper thresholds, :data:`N_SWITCH` where an on-off law may switch
-    inside the step, and for the MR damper the part of its eigenvalue bound that grows
-    with the Bouc-Wen slope over the step (:func:`seatmoo.control.laws.mr_slope_rate`) at
-    the highest voltage the step can reach (:func:`seatmoo.control.laws.mr_step_voltage`),
-    added to the lane's bound ``lam``; ``yd`` is the rate of ``y`` at ``x`` (from the lane's
-    first stage, which holds it)."""
+                inv_m, da_pan, da_base):  # fmt: skip
+    """Substeps of one lane's step.
+
+    The passive kernel's refinements near the friction zone and the bumper thresholds;
+    :data:`N_SWITCH` where an on-off law may switch inside the step (:func:`_may_cross`,
+    from the change of the signal's rate over the step: ``da_base``, the base's
+    acceleration's from its record, and ``da_pan``, the pan's over the previous step);
+    for the MR damper the part of its eigenvalue bound that grows with the Bouc-Wen
+    slope over the step (:func:`seatmoo.control.laws.mr_slope_rate`) at the highest
+    voltage the step can reach (:func:`seatmoo.control.laws.mr_step_voltage`), added to
+    the lane's bound ``lam``; ``yd`` is the rate of ``y`` at ``x`` (from the lane's first
+    stage, which holds it).
+    """
     nk = interval_substeps(acc_rel, Hk, x[0], x[1], g1, g2, v_coul, n_base, n_base)
     may_switch = False
     if switches(kind, cp):
@@ -229,7 +253,8 @@ def _lane_count(acc_rel, Hk, x, yd, a_pan, a_base, g1, g2, v_coul, n_base, famil
         # relative velocity changes sign the force c v is zero on either side: no jump
         # to resolve.
         s, ds = switch_signal(kind, cp, x[1], x[2], a_pan, a_base)
-        may_switch = _may_change_sign(s, ds, Hk)
+        w_s, w_b = switch_weights(kind, cp)
+        may_switch = _may_cross(s, ds, abs(w_s) * da_pan + abs(w_b) * da_base, Hk)
         if may_switch and nk < N_SWITCH:
             nk = N_SWITCH
     if family == MR:
@@ -306,6 +331,7 @@ def _run_group(Cs, h, L, c, m, r0, f0, kind, family, cps, sos, i_start, n, lam, 
     K1, A = _rates4(family, kind, cps, X, (C0[0, 0], C1[0, 0], C2[0, 0], C3[0, 0]), c, inv_m,
                     f0, _gaps(family, X))  # fmt: skip
     started = False
+    A_prev = A  # the pan's accelerations at the previous step's start
     for k in range(n_steps + 1):
         if not (on[0] or on[1] or on[2] or on[3]):
             break
@@ -334,14 +360,18 @@ def _run_group(Cs, h, L, c, m, r0, f0, kind, family, cps, sos, i_start, n, lam, 
         span = min(L, last - i0)
         Hk = span * h
         a0 = (C0[i0, 0], C1[i0, 0], C2[i0, 0], C3[i0, 0])
+        ie = i0 + span  # the base's acceleration at the step's end, from its record
+        a_end = (C0[ie, 0], C1[ie, 0], C2[ie, 0], C3[ie, 0])
         for q in range(GROUP):
             if on[q]:
                 ks[q] = _lane_count(
                     abs(a0[q] - A[q]), Hk, X[q], K1[q][5], A[q], a0[q], g1[q], g2[q],
                     v_coul[q], n[q], family, kind, cps[q], lam[q], inv_m[q],
+                    abs(A[q] - A_prev[q]), abs(a_end[q] - a0[q]),
                 )  # fmt: skip
             else:
                 ks[q] = 0
+        A_prev = A
         for q in range(GROUP):
             if ks[q] > 64 * N_SUB_MAX:
                 status[q] = STATUS_TOO_STIFF
