@@ -1,12 +1,20 @@
 """Cost of a controlled seat per design-second, against the passive seat, in one process.
 
-    python studies/benchmark_control.py [--designs 64] [--repeat 5]
+    python studies/benchmark_control.py [--designs 512] [--repeat 5] [--seed 0]
 
 Random designs of the paper's space on the paper record (60 s at 200 Hz), one thread;
 each integrator compiled before timing (a first call); the seats timed in interleaved
-rounds, the best of ``--repeat`` rounds.
-Prints, per controller, the wall time, the design-seconds per second and the ratio to
-the passive seat's time (the issue's target: at most 1.5 for a controlled seat).
+rounds. Prints, per controller, its best time, the design-seconds per second, the
+ratio of its best time to the passive seat's (the issue's target: at most 1.5 for a
+controlled seat; a slow spell of a shared machine only lengthens a round, so the best
+times are the least disturbed), and the median and range of the rounds' own ratios
+(each controller against the passive seat of its round).
+
+The sample is large on purpose: the passive seat's cost depends on the design (its
+orifice and friction set how it moves, a controlled seat ignores the orifice), so that
+the ratio of a small sample depends on which designs it drew: three samples of 64
+designs, timed interleaved in one process, gave the continuous skyhook 1.12, 1.32 and
+1.58 (the passive seat 0.055-0.078 s, the skyhook 0.084-0.088 s).
 """
 
 from __future__ import annotations
@@ -49,12 +57,15 @@ def _time(fn):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--designs", type=int, default=64)
+    ap.add_argument("--designs", type=int, default=512)
     ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--seed", type=int, default=0, help="of the random designs")
     args = ap.parse_args(argv)
+    if args.designs < 1 or args.repeat < 1:
+        ap.error("--designs and --repeat take a positive count")
     e = paper_excitation()
     sp = DesignSpace.paper()
-    X = sp.xl + np.random.default_rng(0).random((args.designs, 4)) * (sp.xu - sp.xl)
+    X = sp.xl + np.random.default_rng(args.seed).random((args.designs, 4)) * (sp.xu - sp.xl)
     design_seconds = args.designs * e.duration
     runs = {"passive": lambda: seatmoo.simulate(X, e, n_jobs=1)}
     for name, control in CONTROLLERS.items():
@@ -67,12 +78,16 @@ def main(argv=None):
     for _ in range(args.repeat):
         for name, run in runs.items():
             times[name].append(_time(run))
-    t_p = min(times["passive"])
-    print(f"{args.designs} designs x {e.duration:g} s, one thread, best of {args.repeat} rounds")
-    print(f"{'seat':24s} {'time [s]':>9s} {'design-s/s':>11s} {'ratio':>6s}")
+    passive = np.array(times["passive"])
+    print(f"{args.designs} designs x {e.duration:g} s, one thread, {args.repeat} rounds")
+    print(f"{'seat':24s} {'best [s]':>9s} {'design-s/s':>11s} {'ratio':>6s}  rounds' ratios")
     for name, ts in times.items():
         t = min(ts)
-        print(f"{name:24s} {t:9.3f} {design_seconds / t:11.0f} {t / t_p:6.2f}")
+        ratios = np.array(ts) / passive  # each round against its own passive run
+        print(
+            f"{name:24s} {t:9.3f} {design_seconds / t:11.0f} {t / passive.min():6.2f}"
+            f"  {np.median(ratios):.2f} ({ratios.min():.2f}-{ratios.max():.2f})"
+        )
 
 
 if __name__ == "__main__":
