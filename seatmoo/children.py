@@ -46,6 +46,7 @@ import numpy as np
 __all__ = [
     "ChildGroup",
     "GROUPS",
+    "MASS_DECIMALS",
     "child_masses",
     "child_mass_quantile",
     "who_weight_for_age",
@@ -150,6 +151,15 @@ def _mixture_cdf(group: ChildGroup):
     return cdf
 
 
+#: Decimals of the child masses in kg: a milligram. The quantiles' last bits depend on
+#: the processor (the vectorised ``log``, power and ``ndtr`` of the mixture's CDF, which
+#: the root finder follows to 1e-12 kg), and the masses enter the configurations of the
+#: runs and so their ids: rounded, a group's masses and the ids of the runs over them are
+#: the same on any processor. Half a milligram moves SEAT and RS by under 5e-8 (the
+#: paper record, two designs).
+MASS_DECIMALS = 6
+
+
 def child_mass_quantile(group, p):
     """Quantiles of the child mass of a group.
 
@@ -165,7 +175,8 @@ def child_mass_quantile(group, p):
     -------
     ndarray
         Child masses [kg] (without the seat shell), the ``p``-quantiles of the group's
-        distribution (see the module notes).
+        distribution (see the module notes), rounded to :data:`MASS_DECIMALS` decimals (a
+        milligram).
 
     Raises
     ------
@@ -187,7 +198,8 @@ def child_mass_quantile(group, p):
         target = c_lo + level * (c_hi - c_lo)
         return brentq(lambda w: float(cdf(w)) - target, lo, hi, xtol=1e-12, rtol=1e-14)
 
-    return np.vectorize(solve, otypes=[float])(p)
+    masses = np.vectorize(solve, otypes=[float])(p)
+    return np.round(masses, MASS_DECIMALS)
 
 
 def child_masses(group, n: int = 5, levels=None):

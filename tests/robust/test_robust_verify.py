@@ -127,29 +127,27 @@ def test_paired_sets_round_trip_and_product_configs_are_unchanged():
     again = ScenarioSet.from_config(config)
     assert again.to_config() == config
     assert [x.params.m for x in again] == [x.params.m for x in s]
-    # a product set writes no "paired" key: its configuration, and the ids of the runs
-    # stored with it, are those of before (ids from the commit before paired sets)
+    # a product set writes no "paired" key: a configuration stored before keeps its id
     from seatmoo.robust import RobustSeatProblem
     from seatmoo.robust.results import robust_grid_config
     from seatmoo.store.identity import run_id
 
     product = ScenarioSet.for_group("R44-I", 3, (1, 2, 3))
     assert "paired" not in product.to_config()
-    # the id hashes the masses' bits, and the WHO quantiles behind them differ in their
-    # last bits between processors: the set of for_group above, written out as one
-    # processor computes it, gives the same id on any (the commit before paired sets
-    # gave this id for it)
+    # the set of for_group above as the commit before paired sets wrote it (one
+    # processor's WHO quantiles, unrounded): its configuration keeps that commit's id
     written = product.to_config()
-    computed = list(written["axes"]["child_mass"])
     written["axes"]["child_mass"] = [10.391662771622245, 12.675089838881156, 15.216666590953821]
     written["weights"] = (
         [0.1111111111111111] * 3 + [0.11111111111111115] * 3 + [0.11111111111111109] * 3
     )
-    # any processor's masses to 1e-12 (their bits differ by a few units in the last place)
-    assert np.allclose(written["axes"]["child_mass"], computed, rtol=1e-12)
-    product = ScenarioSet.from_config(written)
-    config = robust_grid_config(7, RobustSeatProblem(product))
+    config = robust_grid_config(7, RobustSeatProblem(ScenarioSet.from_config(written)))
     assert run_id(config) == "robust_grid-2e3181e0ca60"
+    # the masses are now rounded to a milligram (seatmoo.children.MASS_DECIMALS), the
+    # same on any processor, and so is the id of the set computed here
+    assert product.to_config()["axes"]["child_mass"] == [10.391663, 12.67509, 15.216667]
+    config = robust_grid_config(7, RobustSeatProblem(product))
+    assert run_id(config) == "robust_grid-746c0864b07b"
     with pytest.raises(ValueError, match="paired axes"):
         ScenarioSet({"child_mass": [9.0, 10.0], "seed": [1]}, paired=True)
 

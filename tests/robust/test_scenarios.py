@@ -62,9 +62,28 @@ def test_group_quantiles_of_a_one_month_group_are_the_mixture_of_both_sexes():
     med = child_mass_quantile(g, 0.5)
     t = who_weight_for_age()
     rows = t[t["month"] == 36]
-    z = ((med / rows["M"]) ** rows["L"] - 1) / (rows["L"] * rows["S"])
-    assert norm.cdf(z).mean() == pytest.approx(0.5, abs=1e-12)  # root-finder tolerance
+
+    def cdf(w):
+        z = ((w / rows["M"]) ** rows["L"] - 1) / (rows["L"] * rows["S"])
+        return norm.cdf(z).mean()
+
+    # the mass is rounded to a milligram: the median lies within half of one of it (the
+    # root finder's 1e-12 kg is far inside)
+    assert cdf(med - 0.5e-6) <= 0.5 <= cdf(med + 0.5e-6)
     assert rows["M"].min() < med < rows["M"].max()
+
+
+def test_group_masses_are_the_same_on_any_processor():
+    # the quantiles' last bits depend on the processor; rounded to a milligram they do
+    # not (these values, to the milligram, are any processor's: each lies more than
+    # 5e-9 kg from a rounding boundary, the solver's spread is below 1e-12 kg)
+    from seatmoo.children import MASS_DECIMALS
+
+    assert MASS_DECIMALS == 6
+    masses, _ = child_masses("R44-I", 5)
+    assert masses.tolist() == [9.885364, 11.332041, 12.67509, 14.076922, 15.968335]
+    masses, _ = child_masses("R44-0+", 5)
+    assert masses.tolist() == [4.383533, 6.684162, 7.9334, 8.952929, 10.25413]
 
 
 def test_group_presets_lie_inside_their_mass_limits_and_weigh_one():
