@@ -58,6 +58,7 @@ __all__ = [
     "folder_for",
     "record_summary",
     "reuse",
+    "discard_unstarted",
     "start_run",
     "finish_run",
     "save_result",
@@ -381,6 +382,35 @@ def record_summary(excitation) -> dict:
             "rms": float(excitation.rms),
         }
     }
+
+
+def discard_unstarted(store: Path, folder: Path) -> bool:
+    """Remove a run folder that holds its ``config.json`` alone; whether it did.
+
+    For a run refused by an error before it kept any work (a refusal of its inputs that
+    the compute found): nothing would be resumed, and a partial run would only be
+    computed again, to the same refusal, by the next call. The folder is first renamed
+    out of the store's names, so that no reader sees it half removed; a folder with any
+    other file (chunks, a checkpoint) is kept, partial, for the next call to resume.
+
+    Parameters
+    ----------
+    store : pathlib.Path
+        The store folder.
+    folder : pathlib.Path
+        The run folder, started by :func:`start_run`.
+    """
+    try:
+        names = {p.name for p in folder.iterdir()}
+    except FileNotFoundError:
+        return False
+    if names - {CONFIG}:
+        return False
+    staging = make_temp_dir(store, folder.name)
+    os.rename(folder, staging / folder.name)
+    shutil.rmtree(staging, ignore_errors=True)
+    fsync_dir(store)
+    return True
 
 
 def start_run(store: Path, folder: Path, config: dict, sha: str | None, extra: dict) -> dict:

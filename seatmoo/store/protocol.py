@@ -17,7 +17,9 @@ kind brings only its configuration and a function computing its result:
    ``config.json`` (:func:`~seatmoo.store.lifecycle.start_run`);
 5. the kind's ``compute(run)`` computes the result, keeping its work in the run folder
    (chunks written by :meth:`Run.chunks`, a checkpoint at :attr:`Run.checkpoint`) and
-   announcing how far a resumed run had got;
+   announcing how far a resumed run had got; a new run whose compute raises an error
+   before it kept any work (a refusal of its inputs) leaves no folder
+   (:func:`~seatmoo.store.lifecycle.discard_unstarted`), one that kept work stays partial;
 6. the tables and, last, the checksummed manifest are written
    (:func:`~seatmoo.store.lifecycle.finish_run`); the work files go only after the
    manifest, so a process killed while saving leaves a partial run that the next call
@@ -50,6 +52,7 @@ from seatmoo.store.identity import canonical_json, identity, run_id
 from seatmoo.store.lifecycle import (
     CHECKPOINT,
     CONFIG,
+    discard_unstarted,
     finish_run,
     folder_for,
     reuse,
@@ -263,7 +266,12 @@ def run_or_reuse(
             else:
                 record = read_json(folder / CONFIG, "run configuration")
             run = Run(folder, state, record, quiet=store.quiet, progress=progress)
-            result = compute(run)
+            try:
+                result = compute(run)
+            except Exception:
+                if state == "new":  # refused before it kept any work: no partial run
+                    discard_unstarted(store.path, folder)
+                raise
             if result is None:  # stopped early: the run stays partial
                 store.last_run_id = folder.name
                 return None

@@ -222,3 +222,58 @@ def test_stored_sobol_runs_carry_their_id_and_announce_their_reuse(tmp_path, cap
     assert redone.run_id == first.run_id
     assert store.runs()[["id", "status"]].values.tolist() == [[first.run_id, "complete"]]
     pd.testing.assert_frame_equal(redone.to_pandas(), first.to_pandas(), check_exact=True)
+
+
+def test_a_refused_stored_sobol_run_leaves_no_partial_run(tmp_path, monkeypatch, capsys):
+    # a model that gives no finite objective is refused after its evaluations, before
+    # the run kept any work: no folder is left for the next call to "resume"
+    import seatmoo.sensitivity.analysis as analysis
+    from seatmoo.store import ResultStore
+
+    store = ResultStore(tmp_path / "store")
+    record = band_limited_noise(10.0, 200.0, rms=PAPER_RMS, seed=4)
+    kwargs = dict(N=4, excitation=record, second_order=False, progress=False, store=store)
+    real = analysis._evaluate
+    monkeypatch.setattr(analysis, "_evaluate", lambda *a: np.full_like(real(*a), np.nan))
+    with pytest.raises(ValueError, match="narrow the ranges"):
+        sobol("design", **kwargs)
+    assert len(store.runs()) == 0
+    assert [p.name for p in store.path.iterdir() if not p.name.startswith(".")] == []
+    monkeypatch.setattr(analysis, "_evaluate", real)
+    capsys.readouterr()
+    result = sobol("design", **kwargs)  # computed anew, not "resumed"
+    assert "interrupted" not in capsys.readouterr().err
+    assert store.runs()[["id", "status"]].values.tolist() == [[result.run_id, "complete"]]
+
+
+def test_a_run_that_kept_work_stays_partial_after_an_error(tmp_path):
+    # the store's protocol: an error after the compute kept work (a checkpoint) leaves
+    # the run partial, for the next call to resume
+    from seatmoo.store import ResultStore
+    from seatmoo.store.protocol import run_or_reuse
+
+    store = ResultStore(tmp_path / "store")
+    record = band_limited_noise(4.0, 200.0, rms=PAPER_RMS, seed=4)
+    config = {
+        "kind": "sensitivity",
+        "method": "sobol",
+        "model": "design",
+        "inputs": {"d_s": [1e-3, 2e-3]},
+        "outputs": ["seat"],
+        "N": 4,
+        "n_evaluations": 12,
+        "second_order": False,
+        "num_resamples": 100,
+        "conf_level": 0.95,
+        "seed": 0,
+        "excitation": record.to_spec(),
+        "params": SeatParameters().to_dict(),
+    }
+
+    def compute(run):
+        run.save_checkpoint(b"state")
+        raise RuntimeError("stopped")
+
+    with pytest.raises(RuntimeError, match="stopped"):
+        run_or_reuse(store, config, compute, progress=False)
+    assert store.runs()["status"].tolist() == ["partial"]
