@@ -193,15 +193,15 @@ def test_switch_prediction_misses_no_crossing_of_its_model():
 
     H = 5e-3
     rng = np.random.default_rng(7)
-    crossing = 0
+    towards = away = 0  # crossings of a signal moving towards zero, and turned back
     for _ in range(20000):
         s, ds, j = rng.normal(0.0, [1e-3, 0.3, 200.0])
         roots = np.roots([0.5 * j, ds, s])
         real = roots[np.isreal(roots)].real
         if np.any((real >= 0.0) & (real <= H)):
-            crossing += 1
+            towards, away = (towards + 1, away) if s * ds <= 0.0 else (towards, away + 1)
             assert _may_cross(s, ds, abs(j) * H, H), (s, ds, j)
-    assert crossing > 500  # the sample holds crossings of both kinds
+    assert towards > 500 and away > 500  # the sample holds crossings of both kinds
     # moving away from zero on a straight line: not flagged, where the undirected
     # prediction flags it
     assert not _may_cross(1e-4, 0.05, 0.0, H) and _may_change_sign(1e-4, 0.05, H)
